@@ -1,0 +1,7 @@
+//! sscc: suction stress characteristic curves of unsaturated granular materials from
+//! capillary DEM; configuration, protocols, outputs and the command line.
+
+pub mod commands;
+pub mod error;
+pub mod plot;
+pub mod units;

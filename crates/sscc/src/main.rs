@@ -1,0 +1,62 @@
+//! The `sscc` command line.
+
+use clap::{Parser, Subcommand};
+use sscc::commands;
+
+/// Suction stress characteristic curves of unsaturated granular materials from capillary DEM.
+///
+/// With no command, runs the embedded default experiment into ./sscc-out/.
+#[derive(Debug, Parser)]
+#[command(name = "sscc", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Run a suction-path experiment described by a TOML file.
+    Run(commands::run::Args),
+    /// One liquid bridge between two spheres at imposed suction.
+    Bridge(commands::bridge::Args),
+    /// Write Yade's capillary files M(r=X) for a set of radius ratios.
+    CapillaryFiles(commands::capillary_files::Args),
+    /// Generate and compress a random periodic packing.
+    Pack(commands::pack::Args),
+    /// Measure DEM throughput on a packing.
+    Bench(commands::bench::Args),
+    /// SWCC/SSCC of a regular lattice (simple cubic or fcc) on frozen geometry.
+    Lattice(commands::lattice::Args),
+    /// Fit an SSCC or SWCC model to a CSV table.
+    Fit(commands::fit::Args),
+    /// Shear strength versus suction (Eq. 8 and extended Mohr–Coulomb).
+    Strength(commands::strength::Args),
+    /// List the built-in soil and sample parameter sets.
+    Soils(commands::soils::Args),
+    /// Bishop's χ from DEM states against Theories 1 and 2.
+    Chi(commands::chi::Args),
+    /// Plot the paper's Figs. 14, 17 and 18 from the built-in sets.
+    PlotSoils(commands::plot_soils::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => commands::run::run_default(),
+        Some(Command::Run(a)) => commands::run::run(a),
+        Some(Command::Bridge(a)) => commands::bridge::run(a),
+        Some(Command::CapillaryFiles(a)) => commands::capillary_files::run(a),
+        Some(Command::Pack(a)) => commands::pack::run(a),
+        Some(Command::Bench(a)) => commands::bench::run(a),
+        Some(Command::Lattice(a)) => commands::lattice::run(a),
+        Some(Command::Fit(a)) => commands::fit::run(a),
+        Some(Command::Strength(a)) => commands::strength::run(a),
+        Some(Command::Soils(a)) => commands::soils::run(a),
+        Some(Command::Chi(a)) => commands::chi::run(a),
+        Some(Command::PlotSoils(a)) => commands::plot_soils::run(a),
+    };
+    if let Err(err) = result {
+        eprintln!("error: {err:#}");
+        std::process::exit(sscc::error::exit_code(&err));
+    }
+}

@@ -1,0 +1,203 @@
+//! Quantities with unit strings ("10 kPa", "0.02mm", "72.8 mN/m"), converted to SI.
+//!
+//! A bare number is taken as SI. Every error names the value and the units expected.
+
+use std::fmt;
+
+/// Physical dimension of a quantity accepted on input.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Dimension {
+    /// Pa (kPa, MPa, GPa, Pa).
+    Pressure,
+    /// m (mm, um/µm, cm, nm, m).
+    Length,
+    /// N/m (mN/m, N/m).
+    SurfaceTension,
+    /// Degrees (deg, °, rad); returned in radians.
+    Angle,
+}
+
+impl Dimension {
+    fn units(self) -> &'static [(&'static str, f64)] {
+        match self {
+            Dimension::Pressure => &[("gpa", 1e9), ("mpa", 1e6), ("kpa", 1e3), ("pa", 1.0)],
+            Dimension::Length => &[
+                ("nm", 1e-9),
+                ("um", 1e-6),
+                ("µm", 1e-6),
+                ("mm", 1e-3),
+                ("cm", 1e-2),
+                ("m", 1.0),
+            ],
+            Dimension::SurfaceTension => &[("mn/m", 1e-3), ("n/m", 1.0)],
+            Dimension::Angle => &[
+                ("deg", std::f64::consts::PI / 180.0),
+                ("°", std::f64::consts::PI / 180.0),
+                ("rad", 1.0),
+            ],
+        }
+    }
+
+    /// Multiplier for a bare number (SI, or degrees for angles).
+    fn bare(self) -> f64 {
+        match self {
+            Dimension::Angle => std::f64::consts::PI / 180.0,
+            _ => 1.0,
+        }
+    }
+
+    fn expected(self) -> &'static str {
+        match self {
+            Dimension::Pressure => "a pressure such as \"10kPa\", \"0.1 MPa\" or \"500 Pa\"",
+            Dimension::Length => "a length such as \"0.02mm\", \"20um\" or \"1e-5 m\"",
+            Dimension::SurfaceTension => {
+                "a surface tension such as \"0.0728 N/m\" or \"72.8 mN/m\""
+            }
+            Dimension::Angle => "an angle such as \"30deg\" or \"0.5 rad\"",
+        }
+    }
+}
+
+/// A unit string that could not be read.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnitError {
+    /// The text given.
+    pub value: String,
+    /// What was expected.
+    pub expected: &'static str,
+}
+
+impl fmt::Display for UnitError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "cannot read {:?}: expected {}",
+            self.value, self.expected
+        )
+    }
+}
+
+impl std::error::Error for UnitError {}
+
+/// Parse `text` as a quantity of dimension `dim` and return it in SI (radians for angles).
+pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, UnitError> {
+    let err = || UnitError {
+        value: text.to_string(),
+        expected: dim.expected(),
+    };
+    let t = text.trim();
+    let split = t
+        .char_indices()
+        .find(|&(i, c)| {
+            !(c.is_ascii_digit() || c == '.' || c == '+' || c == '-' || c == 'e' || c == 'E')
+                || ((c == 'e' || c == 'E')
+                    && !t[i + 1..]
+                        .starts_with(|d: char| d.is_ascii_digit() || d == '-' || d == '+'))
+        })
+        .map(|(i, _)| i)
+        .unwrap_or(t.len());
+    let (num, unit) = t.split_at(split);
+    let value: f64 = num.trim().parse().map_err(|_| err())?;
+    if !value.is_finite() {
+        return Err(err());
+    }
+    let unit = unit.trim().to_lowercase();
+    if unit.is_empty() {
+        return Ok(value * dim.bare());
+    }
+    dim.units()
+        .iter()
+        .find(|(u, _)| *u == unit)
+        .map(|(_, k)| value * k)
+        .ok_or_else(err)
+}
+
+/// Parse a comma-separated list such as "1,2,40kPa": a unit on the last item applies to
+/// items without their own unit.
+pub fn parse_list(text: &str, dim: Dimension) -> Result<Vec<f64>, UnitError> {
+    let items: Vec<&str> = text
+        .split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect();
+    if items.is_empty() {
+        return Err(UnitError {
+            value: text.to_string(),
+            expected: "a comma-separated list of values",
+        });
+    }
+    let last = items[items.len() - 1];
+    let tail_unit: String = last
+        .trim_start_matches(|c: char| c.is_ascii_digit() || "+-.eE".contains(c))
+        .trim()
+        .to_string();
+    items
+        .iter()
+        .map(|item| {
+            let has_unit = item
+                .chars()
+                .any(|c| c.is_alphabetic() && c != 'e' && c != 'E')
+                || item.contains('°');
+            if has_unit || tail_unit.is_empty() {
+                parse_quantity(item, dim)
+            } else {
+                parse_quantity(&format!("{item}{tail_unit}"), dim)
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use approx::assert_relative_eq;
+
+    #[test]
+    fn pressures() {
+        assert_relative_eq!(parse_quantity("10kPa", Dimension::Pressure).unwrap(), 1e4);
+        assert_relative_eq!(
+            parse_quantity(" 10 kPa ", Dimension::Pressure).unwrap(),
+            1e4
+        );
+        assert_relative_eq!(parse_quantity("0.1MPa", Dimension::Pressure).unwrap(), 1e5);
+        assert_relative_eq!(parse_quantity("1e3", Dimension::Pressure).unwrap(), 1e3);
+        assert_relative_eq!(
+            parse_quantity("2.5e-1 kPa", Dimension::Pressure).unwrap(),
+            250.0
+        );
+    }
+
+    #[test]
+    fn lengths_tensions_angles() {
+        assert_relative_eq!(parse_quantity("0.01mm", Dimension::Length).unwrap(), 1e-5);
+        assert_relative_eq!(parse_quantity("20um", Dimension::Length).unwrap(), 2e-5);
+        assert_relative_eq!(
+            parse_quantity("72.8 mN/m", Dimension::SurfaceTension).unwrap(),
+            0.0728
+        );
+        assert_relative_eq!(
+            parse_quantity("30", Dimension::Angle).unwrap(),
+            30f64.to_radians()
+        );
+        assert_relative_eq!(
+            parse_quantity("30deg", Dimension::Angle).unwrap(),
+            30f64.to_radians()
+        );
+    }
+
+    #[test]
+    fn malformed() {
+        for bad in ["", "kPa", "10 parsec", "1..2kPa", "nan", "inf kPa", "10mm"] {
+            assert!(parse_quantity(bad, Dimension::Pressure).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn lists_share_the_last_unit() {
+        let v = parse_list("1,2,40kPa", Dimension::Pressure).unwrap();
+        assert_eq!(v, vec![1e3, 2e3, 4e4]);
+        let v = parse_list("1kPa, 500Pa", Dimension::Pressure).unwrap();
+        assert_eq!(v, vec![1e3, 500.0]);
+        assert!(parse_list("", Dimension::Pressure).is_err());
+    }
+}
