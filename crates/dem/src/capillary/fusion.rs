@@ -1,0 +1,263 @@
+//! Fusion of liquid bridges on a sphere (paper §2, DESIGN §4 "Fusion").
+//!
+//! On sphere s, two bridges a and b overlap when δ_a + δ_b exceeds the angle between
+//! their branch vectors from s, each δ being the filling angle on s. The fusion number
+//! m of a bridge counts its overlapping bridges on both of its spheres.
+
+use glam::DVec3;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// One bridge as seen by the fusion pass.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BridgeGeom {
+    /// First sphere.
+    pub i: u32,
+    /// Second sphere.
+    pub j: u32,
+    /// Unit branch vector from the centre of i to the centre of j (minimum image).
+    pub normal: DVec3,
+    /// Filling angle on sphere i (rad).
+    pub delta_i: f64,
+    /// Filling angle on sphere j (rad).
+    pub delta_j: f64,
+}
+
+/// How the fusion number reduces a bridge's force.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FusionRule {
+    /// F' = F/(1 + m): the paper's Eq. 2 (default).
+    #[default]
+    Linear,
+    /// F' = 0 when m ≥ 1: Yade's rule.
+    Binary,
+    /// F' = F: fusion counted but ignored.
+    None,
+}
+
+impl FusionRule {
+    /// Force factor F'/F for a bridge of fusion number `m`.
+    pub fn factor(self, m: u32) -> f64 {
+        match self {
+            FusionRule::Linear => 1.0 / (1.0 + f64::from(m)),
+            FusionRule::Binary => {
+                if m == 0 {
+                    1.0
+                } else {
+                    0.0
+                }
+            }
+            FusionRule::None => 1.0,
+        }
+    }
+}
+
+/// One end of a bridge on a sphere: direction from that sphere and its filling angle.
+#[derive(Debug, Clone, Copy)]
+struct End {
+    bridge: u32,
+    dir: DVec3,
+    cos: f64,
+    sin: f64,
+    delta: f64,
+}
+
+impl End {
+    /// Whether this end and `other` (on the same sphere) overlap: their angular
+    /// separation is below the sum of their filling angles.
+    #[inline]
+    fn overlaps(&self, other: &End) -> bool {
+        if self.delta + other.delta >= std::f64::consts::PI {
+            return true;
+        }
+        // cos(separation) > cos(δa + δb), without trigonometry in the loop.
+        self.dir.dot(other.dir) > self.cos * other.cos - self.sin * other.sin
+    }
+}
+
+/// Reusable buffers for the fusion pass (one per simulation, to avoid allocating each step).
+#[derive(Debug, Default)]
+pub struct FusionWorkspace {
+    ends: Vec<End>,
+    start: Vec<u32>,
+    fusion: Vec<u32>,
+}
+
+impl FusionWorkspace {
+    /// Empty workspace.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Fusion number m of every bridge (same order as `bridges`). Deterministic and
+    /// parallel over bridges.
+    pub fn compute(&mut self, n_spheres: usize, bridges: &[BridgeGeom]) -> &[u32] {
+        // Counting sort of the 2·n_b ends by sphere (CSR).
+        self.start.clear();
+        self.start.resize(n_spheres + 1, 0);
+        for b in bridges {
+            self.start[b.i as usize + 1] += 1;
+            self.start[b.j as usize + 1] += 1;
+        }
+        for s in 0..n_spheres {
+            self.start[s + 1] += self.start[s];
+        }
+        let placeholder = End {
+            bridge: u32::MAX,
+            dir: DVec3::ZERO,
+            cos: 1.0,
+            sin: 0.0,
+            delta: 0.0,
+        };
+        self.ends.clear();
+        self.ends.resize(2 * bridges.len(), placeholder);
+        let mut fill: Vec<u32> = self.start[..n_spheres].to_vec();
+        for (k, b) in bridges.iter().enumerate() {
+            for (s, dir, delta) in [(b.i, b.normal, b.delta_i), (b.j, -b.normal, b.delta_j)] {
+                let slot = &mut fill[s as usize];
+                self.ends[*slot as usize] = End {
+                    bridge: k as u32,
+                    dir,
+                    cos: delta.cos(),
+                    sin: delta.sin(),
+                    delta,
+                };
+                *slot += 1;
+            }
+        }
+        let ends = &self.ends;
+        let start = &self.start;
+        let count_on = |k: u32, s: u32, dir: DVec3, delta: f64| -> u32 {
+            let me = End {
+                bridge: k,
+                dir,
+                cos: delta.cos(),
+                sin: delta.sin(),
+                delta,
+            };
+            let range = start[s as usize] as usize..start[s as usize + 1] as usize;
+            ends[range]
+                .iter()
+                .filter(|e| e.bridge != k && me.overlaps(e))
+                .count() as u32
+        };
+        bridges
+            .par_iter()
+            .enumerate()
+            .map(|(k, b)| {
+                let k = k as u32;
+                count_on(k, b.i, b.normal, b.delta_i) + count_on(k, b.j, -b.normal, b.delta_j)
+            })
+            .collect_into_vec(&mut self.fusion);
+        &self.fusion
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Bridges of a periodic simple-cubic lattice of n³ spheres, all with filling angle δ.
+    fn simple_cubic(n: u32, delta: f64) -> (usize, Vec<BridgeGeom>) {
+        let id = |x: u32, y: u32, z: u32| (x % n) + n * ((y % n) + n * (z % n));
+        let mut bridges = Vec::new();
+        for x in 0..n {
+            for y in 0..n {
+                for z in 0..n {
+                    for (dx, dy, dz) in [(1, 0, 0), (0, 1, 0), (0, 0, 1)] {
+                        bridges.push(BridgeGeom {
+                            i: id(x, y, z),
+                            j: id(x + dx, y + dy, z + dz),
+                            normal: DVec3::new(dx as f64, dy as f64, dz as f64),
+                            delta_i: delta,
+                            delta_j: delta,
+                        });
+                    }
+                }
+            }
+        }
+        ((n * n * n) as usize, bridges)
+    }
+
+    #[test]
+    fn simple_cubic_fuses_above_45_degrees() {
+        let mut ws = FusionWorkspace::new();
+        let (n, below) = simple_cubic(3, 44.9f64.to_radians());
+        assert!(ws.compute(n, &below).iter().all(|&m| m == 0));
+        let (n, above) = simple_cubic(3, 45.1f64.to_radians());
+        let m = ws.compute(n, &above).to_vec();
+        // Each bridge meets the 4 bridges at 90° on each of its two spheres: m = 8.
+        assert_eq!(m.len(), 81);
+        assert!(m.iter().all(|&m| m == 8), "{m:?}");
+    }
+
+    #[test]
+    fn opposite_bridges_need_more_than_90_degrees() {
+        // Two bridges on sphere 0 pointing in opposite directions overlap only past 90°.
+        let mk = |delta: f64| {
+            vec![
+                BridgeGeom {
+                    i: 0,
+                    j: 1,
+                    normal: DVec3::X,
+                    delta_i: delta,
+                    delta_j: 0.1,
+                },
+                BridgeGeom {
+                    i: 0,
+                    j: 2,
+                    normal: -DVec3::X,
+                    delta_i: delta,
+                    delta_j: 0.1,
+                },
+            ]
+        };
+        let mut ws = FusionWorkspace::new();
+        assert_eq!(ws.compute(3, &mk(89f64.to_radians())), &[0, 0]);
+        assert_eq!(ws.compute(3, &mk(91f64.to_radians())), &[1, 1]);
+    }
+
+    #[test]
+    fn angles_are_taken_on_the_shared_sphere() {
+        // Bridges 0–1 and 0–2 at 60° on sphere 0. Large angles on the far spheres 1 and 2
+        // must not matter; only δ on sphere 0 does (δ0a + δ0b = 50° + 5° < 60°).
+        let n2 = DVec3::new(0.5, 3f64.sqrt() / 2.0, 0.0);
+        let b = |d0: f64, d_far: f64| {
+            vec![
+                BridgeGeom {
+                    i: 0,
+                    j: 1,
+                    normal: DVec3::X,
+                    delta_i: d0,
+                    delta_j: d_far,
+                },
+                BridgeGeom {
+                    i: 2,
+                    j: 0,
+                    normal: -n2,
+                    delta_i: d_far,
+                    delta_j: 5f64.to_radians(),
+                },
+            ]
+        };
+        let mut ws = FusionWorkspace::new();
+        assert_eq!(
+            ws.compute(3, &b(50f64.to_radians(), 80f64.to_radians())),
+            &[0, 0]
+        );
+        assert_eq!(
+            ws.compute(3, &b(56f64.to_radians(), 1f64.to_radians())),
+            &[1, 1]
+        );
+    }
+
+    #[test]
+    fn rules() {
+        assert_eq!(FusionRule::Linear.factor(0), 1.0);
+        assert_eq!(FusionRule::Linear.factor(3), 0.25);
+        assert_eq!(FusionRule::Binary.factor(0), 1.0);
+        assert_eq!(FusionRule::Binary.factor(1), 0.0);
+        assert_eq!(FusionRule::None.factor(8), 1.0);
+    }
+}
