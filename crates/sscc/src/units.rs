@@ -201,3 +201,65 @@ mod tests {
         assert!(parse_list("", Dimension::Pressure).is_err());
     }
 }
+
+/// Serde newtypes for quantities in configuration files: a unit string ("10 kPa") or a
+/// bare number (SI). They serialise back as strings in the units of tables and plots.
+pub mod serde_units {
+    use super::{Dimension, parse_quantity};
+    use serde::de::{self, Visitor};
+    use serde::{Deserializer, Serializer};
+    use std::fmt;
+
+    macro_rules! quantity {
+        ($name:ident, $dim:expr, $unit:literal, $scale:expr, $doc:literal) => {
+            #[doc = $doc]
+            #[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+            pub struct $name(pub f64);
+
+            impl<'de> serde::Deserialize<'de> for $name {
+                fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                    struct V;
+                    impl Visitor<'_> for V {
+                        type Value = $name;
+                        fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                            f.write_str($dim.expected())
+                        }
+                        fn visit_str<E: de::Error>(self, s: &str) -> Result<$name, E> {
+                            parse_quantity(s, $dim).map($name).map_err(E::custom)
+                        }
+                        fn visit_f64<E: de::Error>(self, v: f64) -> Result<$name, E> {
+                            Ok($name(v * $dim.bare()))
+                        }
+                        fn visit_i64<E: de::Error>(self, v: i64) -> Result<$name, E> {
+                            Ok($name(v as f64 * $dim.bare()))
+                        }
+                    }
+                    d.deserialize_any(V)
+                }
+            }
+
+            impl serde::Serialize for $name {
+                fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                    s.serialize_str(&format!("{} {}", self.0 / $scale, $unit))
+                }
+            }
+        };
+    }
+
+    quantity!(Pressure, Dimension::Pressure, "kPa", 1e3, "A pressure in Pa (written in kPa).");
+    quantity!(Length, Dimension::Length, "mm", 1e-3, "A length in m (written in mm).");
+    quantity!(
+        SurfaceTension,
+        Dimension::SurfaceTension,
+        "N/m",
+        1.0,
+        "A surface tension in N/m."
+    );
+    quantity!(
+        Angle,
+        Dimension::Angle,
+        "deg",
+        std::f64::consts::PI / 180.0,
+        "An angle in rad (a bare number is degrees; written in degrees)."
+    );
+}
