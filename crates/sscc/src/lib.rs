@@ -5,3 +5,5 @@ pub mod commands;
 pub mod error;
 pub mod plot;
 pub mod units;
+pub mod config;
+pub mod output;
