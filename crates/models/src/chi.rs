@@ -1,0 +1,50 @@
+//! Bishop's effective stress parameter χ as a power of the degree of saturation.
+
+use serde::{Deserialize, Serialize};
+
+/// Bishop's χ = S_r^κ, so that σ' = (σ − u_a) + χ·Su (paper Eq. 6) and σ_s = χ·Su.
+///
+/// The paper's "Theory 1" is κ = 1 (χ = S_r, as in Abaqus), "Theory 2" κ = 3.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BishopChi {
+    /// Exponent κ (dimensionless), ≥ 0.
+    pub kappa: f64,
+}
+
+impl BishopChi {
+    /// The paper's Theory 1: χ = S_r.
+    pub const THEORY_1: BishopChi = BishopChi { kappa: 1.0 };
+    /// The paper's Theory 2: χ = S_r³.
+    pub const THEORY_2: BishopChi = BishopChi { kappa: 3.0 };
+
+    /// χ at degree of saturation `s_r` (clamped to [0, 1]).
+    pub fn chi(&self, s_r: f64) -> f64 {
+        s_r.clamp(0.0, 1.0).powf(self.kappa)
+    }
+
+    /// Suction stress χ·Su (kPa) at saturation `s_r` and suction `su_kpa` (kPa).
+    pub fn suction_stress(&self, s_r: f64, su_kpa: f64) -> f64 {
+        self.chi(s_r) * su_kpa
+    }
+}
+
+/// Bishop's χ from a measured or simulated state: σ_s/Su (None at Su = 0, where it is
+/// undefined without a model).
+pub fn chi_from_state(su_kpa: f64, suction_stress_kpa: f64) -> Option<f64> {
+    (su_kpa > 0.0).then(|| suction_stress_kpa / su_kpa)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn theories() {
+        assert_eq!(BishopChi::THEORY_1.chi(0.5), 0.5);
+        assert_eq!(BishopChi::THEORY_2.chi(0.5), 0.125);
+        assert_eq!(BishopChi::THEORY_2.chi(1.2), 1.0);
+        assert_eq!(BishopChi::THEORY_1.suction_stress(0.25, 40.0), 10.0);
+        assert_eq!(chi_from_state(0.0, 1.0), None);
+        assert_eq!(chi_from_state(20.0, 5.0), Some(0.25));
+    }
+}

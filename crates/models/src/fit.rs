@@ -1,0 +1,511 @@
+//! Weighted nonlinear least squares (Levenberg–Marquardt) with bounds, standard errors,
+//! R² and RMSE, for any model that implements [`Curve`].
+//!
+//! # Method
+//!
+//! - Objective: Σ w_i (y_i − f(x_i; p))², weights w_i ≥ 0 (relative weights; 1 when
+//!   none are given).
+//! - Bounds by reparametrisation: a parameter with [`Bound::Above`]`(lo)` is written
+//!   p = lo + e^q and the minimiser works on the unbounded q, so it can approach its
+//!   bound but never cross it. A parameter driven to its bound by the data therefore
+//!   ends with a tiny value and a huge relative standard error, which is reported.
+//! - Starting values: each model proposes candidates ([`Curve::initial_guesses`]: a
+//!   linearisation for the hyperbola, log-spaced grids for the others); the best few by
+//!   objective are each refined by Levenberg–Marquardt and the lowest minimum is kept.
+//! - Standard errors from the physical Jacobian J (∂f/∂p) at the optimum:
+//!   Cov = s² (JᵀWJ)⁻¹ with s² = Σ w r² / (N − k), N points, k parameters; 95 %
+//!   confidence half-widths t₀.₉₇₅(N − k)·s.e. (Student's t).
+//! - Diagnostics, returned as `warnings` naming the parameter: a parameter the model does
+//!   not depend on at these data points, a singular (or numerically singular, scaled
+//!   condition number above 10¹²) JᵀWJ, a relative standard error above 100 %, and a
+//!   minimiser that stopped without reporting convergence.
+//! - R² = 1 − Σw(y − f)² / Σw(y − ȳ_w)² (weighted mean ȳ_w); RMSE = √(Σ(y − f)²/N),
+//!   unweighted, in the units of y.
+
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use nalgebra::{DMatrix, DVector, Dyn, Owned, SymmetricEigen};
+use statrs::distribution::{ContinuousCDF, StudentsT};
+
+/// Lower bound of a fitted parameter, enforced by reparametrisation p = lo + e^q.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    /// p > 0.
+    Positive,
+    /// p > the given value (e.g. van Genuchten's n > 1).
+    Above(f64),
+}
+
+impl Bound {
+    fn lower(self) -> f64 {
+        match self {
+            Bound::Positive => 0.0,
+            Bound::Above(lo) => lo,
+        }
+    }
+
+    /// Unbounded coordinate q of a physical value p (a value at or below the bound is
+    /// moved just inside it).
+    fn to_free(self, p: f64) -> f64 {
+        let lo = self.lower();
+        let floor = 1e-12 * lo.abs().max(1e-6);
+        (p - lo).max(floor).ln()
+    }
+
+    /// Physical value p and its derivative dp/dq at the unbounded coordinate q.
+    fn to_physical(self, q: f64) -> (f64, f64) {
+        let e = q.clamp(-300.0, 300.0).exp();
+        (self.lower() + e, e)
+    }
+}
+
+/// A model that can be fitted: a curve y = f(x; p) with named, bounded free parameters.
+pub trait Curve: Clone {
+    /// Names of the free parameters, with their units (e.g. `"b_per_kpa"`).
+    fn parameter_names(&self) -> &'static [&'static str];
+    /// Lower bounds of the free parameters, in the order of [`Curve::parameter_names`].
+    fn bounds(&self) -> &'static [Bound];
+    /// Current values of the free parameters.
+    fn parameters(&self) -> Vec<f64>;
+    /// The same model with the free parameters replaced by `p` (fixed settings kept).
+    fn with_parameters(&self, p: &[f64]) -> Self;
+    /// The curve y = f(x).
+    fn value(&self, x: f64) -> f64;
+    /// ∂f/∂p_j at x for each free parameter.
+    fn gradient(&self, x: f64) -> Vec<f64>;
+    /// Candidate starting models for data (x, y, w); the fitter refines the best ones.
+    fn initial_guesses(&self, x: &[f64], y: &[f64], w: &[f64]) -> Vec<Self>;
+}
+
+/// Why a fit could not be made.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FitError {
+    /// x, y and weights differ in length.
+    #[error("x has {x} values, y {y} and the weights {w}: they must have the same length")]
+    LengthMismatch {
+        /// Length of x.
+        x: usize,
+        /// Length of y.
+        y: usize,
+        /// Length of the weights.
+        w: usize,
+    },
+    /// Fewer points with positive weight than parameters + 1.
+    #[error(
+        "{found} data points with positive weight, but fitting {parameters} parameters needs at least {needed}"
+    )]
+    TooFewPoints {
+        /// Points with positive weight.
+        found: usize,
+        /// Free parameters.
+        parameters: usize,
+        /// Points needed.
+        needed: usize,
+    },
+    /// A value that cannot be used (non-finite, negative suction, negative weight).
+    #[error("data point {index} (0-based): {what}")]
+    BadPoint {
+        /// Index of the point.
+        index: usize,
+        /// What is wrong with it.
+        what: String,
+    },
+    /// No candidate start gave a finite objective.
+    #[error("the model cannot be evaluated at any starting point for these data")]
+    NoStart,
+}
+
+/// The outcome of a fit.
+#[derive(Debug, Clone)]
+pub struct FitResult<C> {
+    /// The fitted model.
+    pub model: C,
+    /// Parameter names with units, as in [`Curve::parameter_names`].
+    pub names: Vec<&'static str>,
+    /// Fitted values.
+    pub values: Vec<f64>,
+    /// Standard errors (None when JᵀWJ is singular).
+    pub std_errors: Vec<Option<f64>>,
+    /// Half-widths of the 95 % confidence intervals, t₀.₉₇₅(N − k)·s.e.
+    pub ci95: Vec<Option<f64>>,
+    /// Weighted coefficient of determination.
+    pub r2: f64,
+    /// Root mean square of the unweighted residuals, units of y.
+    pub rmse: f64,
+    /// Weighted sum of squared residuals Σ w (y − f)².
+    pub weighted_sse: f64,
+    /// Number of points with positive weight.
+    pub n_points: usize,
+    /// Diagnostics, each naming the parameter concerned (empty for a well-posed fit).
+    pub warnings: Vec<String>,
+}
+
+impl<C> FitResult<C> {
+    /// Relative standard error |s.e./value| of parameter `j` (None when unavailable).
+    pub fn relative_std_error(&self, j: usize) -> Option<f64> {
+        self.std_errors[j].map(|s| (s / self.values[j]).abs())
+    }
+}
+
+/// The least-squares problem in the unbounded coordinates q.
+#[derive(Clone)]
+struct Problem<'d, C> {
+    template: C,
+    bounds: &'static [Bound],
+    x: &'d [f64],
+    y: &'d [f64],
+    sqrt_w: Vec<f64>,
+    q: DVector<f64>,
+    model: C,
+}
+
+/// Residuals that overflow are replaced by this penalty, so the minimiser rejects the step.
+const PENALTY: f64 = 1e100;
+
+impl<C: Curve> Problem<'_, C> {
+    fn physical(&self, q: &DVector<f64>) -> (Vec<f64>, Vec<f64>) {
+        self.bounds
+            .iter()
+            .zip(q.iter())
+            .map(|(b, &qj)| b.to_physical(qj))
+            .unzip()
+    }
+}
+
+impl<C: Curve> LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_, C> {
+    type ResidualStorage = Owned<f64, Dyn>;
+    type JacobianStorage = Owned<f64, Dyn, Dyn>;
+    type ParameterStorage = Owned<f64, Dyn>;
+
+    fn set_params(&mut self, q: &DVector<f64>) {
+        self.q.copy_from(q);
+        let (p, _) = self.physical(q);
+        self.model = self.template.with_parameters(&p);
+    }
+
+    fn params(&self) -> DVector<f64> {
+        self.q.clone()
+    }
+
+    fn residuals(&self) -> Option<DVector<f64>> {
+        Some(DVector::from_iterator(
+            self.x.len(),
+            self.x
+                .iter()
+                .zip(self.y)
+                .zip(&self.sqrt_w)
+                .map(|((&x, &y), &sw)| {
+                    let r = sw * (self.model.value(x) - y);
+                    if r.is_finite() { r } else { PENALTY }
+                }),
+        ))
+    }
+
+    fn jacobian(&self) -> Option<DMatrix<f64>> {
+        let (_, dp_dq) = self.physical(&self.q);
+        let k = dp_dq.len();
+        let mut j = DMatrix::zeros(self.x.len(), k);
+        for (i, (&x, &sw)) in self.x.iter().zip(&self.sqrt_w).enumerate() {
+            for (c, g) in self.model.gradient(x).into_iter().enumerate() {
+                let v = sw * g * dp_dq[c];
+                j[(i, c)] = if v.is_finite() { v } else { 0.0 };
+            }
+        }
+        Some(j)
+    }
+}
+
+fn weighted_sse<C: Curve>(model: &C, x: &[f64], y: &[f64], w: &[f64]) -> f64 {
+    x.iter()
+        .zip(y)
+        .zip(w)
+        .map(|((&x, &y), &w)| w * (model.value(x) - y).powi(2))
+        .sum()
+}
+
+fn check_data(x: &[f64], y: &[f64], w: &[f64], k: usize) -> Result<(), FitError> {
+    if x.len() != y.len() || x.len() != w.len() {
+        return Err(FitError::LengthMismatch {
+            x: x.len(),
+            y: y.len(),
+            w: w.len(),
+        });
+    }
+    for (index, ((&xi, &yi), &wi)) in x.iter().zip(y).zip(w).enumerate() {
+        let what = if !xi.is_finite() || !yi.is_finite() || !wi.is_finite() {
+            format!("non-finite value (x = {xi}, y = {yi}, weight = {wi})")
+        } else if xi < 0.0 {
+            format!("negative suction {xi} kPa (suction Su = u_a − u_w ≥ 0)")
+        } else if wi < 0.0 {
+            format!("negative weight {wi}")
+        } else {
+            continue;
+        };
+        return Err(FitError::BadPoint { index, what });
+    }
+    let found = w.iter().filter(|&&wi| wi > 0.0).count();
+    if found < k + 1 {
+        return Err(FitError::TooFewPoints {
+            found,
+            parameters: k,
+            needed: k + 1,
+        });
+    }
+    Ok(())
+}
+
+/// Fit `template`'s free parameters to the points (x_i, y_i) with weights w_i (`None`:
+/// all 1). Fixed settings of the template (e.g. a residual saturation) are kept.
+pub fn fit<C: Curve>(
+    template: &C,
+    x: &[f64],
+    y: &[f64],
+    weights: Option<&[f64]>,
+) -> Result<FitResult<C>, FitError> {
+    let names = template.parameter_names();
+    let bounds = template.bounds();
+    let k = names.len();
+    let ones = vec![1.0; x.len()];
+    let w = weights.unwrap_or(&ones);
+    check_data(x, y, w, k)?;
+
+    let mut starts: Vec<(f64, C)> = template
+        .initial_guesses(x, y, w)
+        .into_iter()
+        .map(|c| (weighted_sse(&c, x, y, w), c))
+        .filter(|(s, _)| s.is_finite())
+        .collect();
+    if starts.is_empty() {
+        return Err(FitError::NoStart);
+    }
+    starts.sort_by(|a, b| a.0.total_cmp(&b.0));
+
+    let lm = LevenbergMarquardt::new().with_patience(400);
+    let mut best: Option<(f64, C, String)> = None;
+    for (_, start) in starts.iter().take(4) {
+        let q = DVector::from_iterator(
+            k,
+            bounds
+                .iter()
+                .zip(start.parameters())
+                .map(|(b, p)| b.to_free(p)),
+        );
+        let mut problem = Problem {
+            template: template.clone(),
+            bounds,
+            x,
+            y,
+            sqrt_w: w.iter().map(|wi| wi.sqrt()).collect(),
+            q: q.clone(),
+            model: start.clone(),
+        };
+        problem.set_params(&q);
+        let (solved, report) = lm.minimize(problem);
+        let sse = weighted_sse(&solved.model, x, y, w);
+        let note = if report.termination.was_successful() {
+            String::new()
+        } else {
+            format!("{:?}", report.termination)
+        };
+        if sse.is_finite() && best.as_ref().is_none_or(|b| sse < b.0) {
+            best = Some((sse, solved.model, note));
+        }
+    }
+    // A start has a finite objective, and the minimiser only accepts decreasing steps.
+    let (sse, model, note) = best.ok_or(FitError::NoStart)?;
+    Ok(summarise(model, names, x, y, w, sse, note))
+}
+
+fn summarise<C: Curve>(
+    model: C,
+    names: &'static [&'static str],
+    x: &[f64],
+    y: &[f64],
+    w: &[f64],
+    sse: f64,
+    termination: String,
+) -> FitResult<C> {
+    let k = names.len();
+    let values = model.parameters();
+    let n_points = w.iter().filter(|&&wi| wi > 0.0).count();
+    let mut warnings = Vec::new();
+    if !termination.is_empty() {
+        warnings.push(format!(
+            "the minimiser stopped without reporting convergence ({termination}); check the fit"
+        ));
+    }
+
+    // Normal matrix A = JᵀWJ in the physical parameters.
+    let mut a = DMatrix::<f64>::zeros(k, k);
+    for (&xi, &wi) in x.iter().zip(w) {
+        let g = model.gradient(xi);
+        for r in 0..k {
+            for c in 0..k {
+                a[(r, c)] += wi * g[r] * g[c];
+            }
+        }
+    }
+    let s2 = sse / (n_points - k) as f64;
+    let mut std_errors = vec![None; k];
+    let scale: Vec<f64> = (0..k).map(|j| a[(j, j)].sqrt()).collect();
+    let insensitive: Vec<usize> = (0..k)
+        .filter(|&j| !(scale[j] > 0.0 && scale[j].is_finite()))
+        .collect();
+    if !insensitive.is_empty() {
+        for &j in &insensitive {
+            warnings.push(format!(
+                "parameter {} is not constrained by the data: the model does not depend on it at these points",
+                names[j]
+            ));
+        }
+    } else {
+        // Scale to unit diagonal so the condition number does not depend on units.
+        let c = DMatrix::from_fn(k, k, |r, col| a[(r, col)] / (scale[r] * scale[col]));
+        let eig = SymmetricEigen::new(c);
+        let (imin, lmin) = eig.eigenvalues.argmin();
+        let lmax = eig.eigenvalues.max();
+        if lmin.is_nan() || lmin <= 1e-12 * lmax {
+            let v = eig.eigenvectors.column(imin);
+            let worst = v.iamax();
+            warnings.push(format!(
+                "parameter {} cannot be constrained by the data: JᵀWJ is singular (scaled condition number {:.1e}); fix it or extend the data range",
+                names[worst],
+                lmax / lmin.max(f64::MIN_POSITIVE)
+            ));
+        } else {
+            let inv = eig.eigenvectors.clone()
+                * DMatrix::from_diagonal(&eig.eigenvalues.map(|l| 1.0 / l))
+                * eig.eigenvectors.transpose();
+            for j in 0..k {
+                let se = (s2 * inv[(j, j)]).sqrt() / scale[j];
+                std_errors[j] = Some(se);
+                let rel = (se / values[j]).abs();
+                if rel > 1.0 {
+                    warnings.push(format!(
+                        "parameter {} is poorly constrained by the data: {:.4e} ± {:.2e} (relative standard error {:.0} %); extend the data range or fix it",
+                        names[j],
+                        values[j],
+                        se,
+                        100.0 * rel
+                    ));
+                }
+            }
+        }
+    }
+
+    let t975 = StudentsT::new(0.0, 1.0, (n_points - k) as f64)
+        .map(|t| t.inverse_cdf(0.975))
+        .unwrap_or(f64::NAN);
+    let ci95 = std_errors.iter().map(|s| s.map(|s| t975 * s)).collect();
+    let wsum: f64 = w.iter().sum();
+    let ymean = y.iter().zip(w).map(|(y, w)| y * w).sum::<f64>() / wsum;
+    let sst: f64 = y.iter().zip(w).map(|(y, w)| w * (y - ymean).powi(2)).sum();
+    let r2 = if sst > 0.0 { 1.0 - sse / sst } else { f64::NAN };
+    let rmse = (x
+        .iter()
+        .zip(y)
+        .zip(w)
+        .filter(|(_, w)| **w > 0.0)
+        .map(|((&xi, &yi), _)| (model.value(xi) - yi).powi(2))
+        .sum::<f64>()
+        / n_points as f64)
+        .sqrt();
+    FitResult {
+        model,
+        names: names.to_vec(),
+        values,
+        std_errors,
+        ci95,
+        r2,
+        rmse,
+        weighted_sse: sse,
+        n_points,
+        warnings,
+    }
+}
+
+/// `n` values log-spaced from `lo` to `hi` (both > 0), for grids of starting values.
+pub(crate) fn log_grid(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    let (l0, l1) = (lo.ln(), hi.ln());
+    (0..n)
+        .map(|i| (l0 + (l1 - l0) * i as f64 / (n - 1).max(1) as f64).exp())
+        .collect()
+}
+
+/// The smallest and largest positive x (None when there is none).
+pub(crate) fn positive_range(x: &[f64]) -> Option<(f64, f64)> {
+    let pos = x.iter().copied().filter(|&v| v > 0.0);
+    let lo = pos.clone().fold(f64::INFINITY, f64::min);
+    let hi = pos.fold(0.0, f64::max);
+    (hi > 0.0).then_some((lo, hi))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y = p0 + p1·x, with p0, p1 > 0: the linear case has exact standard errors.
+    #[derive(Debug, Clone)]
+    struct Line(f64, f64);
+
+    impl Curve for Line {
+        fn parameter_names(&self) -> &'static [&'static str] {
+            &["p0", "p1"]
+        }
+        fn bounds(&self) -> &'static [Bound] {
+            &[Bound::Positive, Bound::Positive]
+        }
+        fn parameters(&self) -> Vec<f64> {
+            vec![self.0, self.1]
+        }
+        fn with_parameters(&self, p: &[f64]) -> Self {
+            Line(p[0], p[1])
+        }
+        fn value(&self, x: f64) -> f64 {
+            self.0 + self.1 * x
+        }
+        fn gradient(&self, x: f64) -> Vec<f64> {
+            vec![1.0, x]
+        }
+        fn initial_guesses(&self, _: &[f64], _: &[f64], _: &[f64]) -> Vec<Self> {
+            vec![Line(1.0, 1.0)]
+        }
+    }
+
+    #[test]
+    fn straight_line_matches_ordinary_least_squares() {
+        // x = 0..4, y = 1.1, 2.9, 5.0, 7.1, 8.9: OLS slope Sxy/Sxx = 19.8/10 = 1.98,
+        // intercept 5 − 2·1.98 = 1.04, residuals (0.06, −0.12, 0, 0.12, −0.06), SSE 0.036,
+        // s² = 0.036/3 = 0.012, se(slope) = √(s²/10) = 0.034641,
+        // se(intercept) = √(s²·(1/5 + 4/10)) = 0.084853.
+        let x = [0.0, 1.0, 2.0, 3.0, 4.0];
+        let y = [1.1, 2.9, 5.0, 7.1, 8.9];
+        let r = fit(&Line(1.0, 1.0), &x, &y, None).unwrap();
+        assert!((r.values[0] - 1.04).abs() < 1e-8, "{:?}", r.values);
+        assert!((r.values[1] - 1.98).abs() < 1e-8, "{:?}", r.values);
+        assert!((r.std_errors[0].unwrap() - 0.084853).abs() < 1e-6);
+        assert!((r.std_errors[1].unwrap() - 0.034641).abs() < 1e-6);
+        // t₀.₉₇₅ with 3 degrees of freedom = 3.182446.
+        assert!((r.ci95[1].unwrap() - 3.182446 * 0.034641).abs() < 1e-5);
+        assert!((r.rmse - (0.036f64 / 5.0).sqrt()).abs() < 1e-9);
+        assert!(r.warnings.is_empty(), "{:?}", r.warnings);
+    }
+
+    #[test]
+    fn short_and_bad_data_are_rejected() {
+        let e = fit(&Line(1.0, 1.0), &[1.0, 2.0], &[1.0, 2.0], None).unwrap_err();
+        assert!(matches!(e, FitError::TooFewPoints { needed: 3, .. }), "{e}");
+        let e = fit(&Line(1.0, 1.0), &[1.0, -2.0, 3.0], &[1.0, 2.0, 3.0], None).unwrap_err();
+        assert!(matches!(e, FitError::BadPoint { index: 1, .. }), "{e}");
+    }
+
+    #[test]
+    fn insensitive_parameter_is_named() {
+        // All x = 0: the slope p1 has no influence.
+        let r = fit(&Line(1.0, 1.0), &[0.0; 4], &[1.0, 1.1, 0.9, 1.0], None).unwrap();
+        assert!(
+            r.warnings.iter().any(|w| w.contains("p1")),
+            "{:?}",
+            r.warnings
+        );
+    }
+}
