@@ -613,4 +613,18 @@ mod tests {
         let huge = err(&QUICK.replace("100kPa", "1000GPa"));
         assert!(huge.contains("tables' range"), "{huge}");
     }
+
+    #[test]
+    fn every_example_parses() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples");
+        let mut n = 0;
+        for entry in std::fs::read_dir(&dir).unwrap() {
+            let path = entry.unwrap().path();
+            if path.extension().is_some_and(|e| e == "toml") {
+                Config::load(&path).unwrap_or_else(|e| panic!("{}: {e:#}", path.display()));
+                n += 1;
+            }
+        }
+        assert!(n >= 5, "only {n} examples");
+    }
 }
