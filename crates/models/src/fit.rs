@@ -312,18 +312,18 @@ pub fn fit<C: Curve>(
     }
     // A start has a finite objective, and the minimiser only accepts decreasing steps.
     let (sse, model, note) = best.ok_or(FitError::NoStart)?;
-    Ok(summarise(model, names, x, y, w, sse, note))
+    Ok(summarise(model, x, y, w, sse, note))
 }
 
 fn summarise<C: Curve>(
     model: C,
-    names: &'static [&'static str],
     x: &[f64],
     y: &[f64],
     w: &[f64],
     sse: f64,
     termination: String,
 ) -> FitResult<C> {
+    let (names, bounds) = (model.parameter_names(), model.bounds());
     let k = names.len();
     let values = model.parameters();
     let n_points = w.iter().filter(|&&wi| wi > 0.0).count();
@@ -379,13 +379,19 @@ fn summarise<C: Curve>(
                 let se = (s2 * inv[(j, j)]).sqrt() / scale[j];
                 std_errors[j] = Some(se);
                 let rel = (se / values[j]).abs();
-                if rel > 1.0 {
+                let lo = bounds[j].lower();
+                if values[j] - lo < 1e-12 * lo.abs().max(1.0) {
+                    warnings.push(format!(
+                        "parameter {} ran to its bound ({} > {lo}, fitted {:.3e}): the data do not support a value for it, or the model does not describe them",
+                        names[j], names[j], values[j]
+                    ));
+                } else if rel > 1.0 {
                     warnings.push(format!(
                         "parameter {} is poorly constrained by the data: {:.4e} ± {:.2e} (relative standard error {:.0} %); extend the data range or fix it",
                         names[j],
                         values[j],
                         se,
-                        100.0 * rel
+                        100.0 * rel.min(1e6)
                     ));
                 }
             }

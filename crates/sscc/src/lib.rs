@@ -7,3 +7,4 @@ pub mod plot;
 pub mod units;
 pub mod config;
 pub mod output;
+pub mod table_io;

@@ -1,10 +1,349 @@
-//! `sscc fit` (not implemented yet).
+//! `sscc fit`: fit an SSCC or SWCC model to two columns of a CSV table (a `states.csv`
+//! fits directly) by weighted Levenberg–Marquardt, with standard errors, R², RMSE and
+//! warnings for parameters the data cannot constrain.
+
+use crate::commands::strength::pressures_kpa;
+use crate::input_error;
+use crate::plot::{Figure, Series, Style};
+use crate::table_io::Table;
+use anyhow::{Context, Result};
+use models::fit::{Curve, FitError, FitResult, fit};
+use models::{FredlundXing, Hyperbolic, KhaliliKhabbaz, Lu2010, VanGenuchten};
+use serde_json::{Map, Value, json};
+use std::path::PathBuf;
+
+/// The models `sscc fit` knows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ModelName {
+    /// The paper's SSCC σ_s = Su/(a + b·Su) (Eq. 5): a, b_per_kpa.
+    Hyperbolic,
+    /// Lu, Godt & Wu (2010) SSCC σ_s = Su·S_e(Su), van Genuchten S_e: alpha_per_kpa, n.
+    Lu2010,
+    /// Khalili & Khabbaz (1998) SSCC, χ = (Su/Su_e)^−0.55 above air entry: su_e_kpa.
+    KhaliliKhabbaz,
+    /// Van Genuchten SWCC S_r(Su): alpha_per_kpa, n (residual fixed by --residual).
+    VanGenuchten,
+    /// Fredlund–Xing SWCC S_r(Su) with correction factor C(ψ): a_kpa, n, m.
+    FredlundXing,
+}
+
+impl ModelName {
+    fn id(self) -> &'static str {
+        match self {
+            ModelName::Hyperbolic => "hyperbolic",
+            ModelName::Lu2010 => "lu2010",
+            ModelName::KhaliliKhabbaz => "khalili-khabbaz",
+            ModelName::VanGenuchten => "van-genuchten",
+            ModelName::FredlundXing => "fredlund-xing",
+        }
+    }
+
+    fn is_swcc(self) -> bool {
+        matches!(self, ModelName::VanGenuchten | ModelName::FredlundXing)
+    }
+}
 
 /// Arguments of `sscc fit`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// CSV table with a header row (e.g. an sscc `states.csv`).
+    pub data: PathBuf,
+    /// Model to fit.
+    #[arg(long, value_enum)]
+    pub model: ModelName,
+    /// Column of suction Su in kPa.
+    #[arg(long, default_value = "suction_kpa")]
+    pub x: String,
+    /// Column fitted: default `suction_stress_kpa` (kPa) for SSCC models, `saturation`
+    /// (S_r, 0–1) for SWCC models.
+    #[arg(long)]
+    pub y: Option<String>,
+    /// Column of relative weights w ≥ 0 (objective Σ w·(y − f)²); default all 1.
+    #[arg(long)]
+    pub weights: Option<String>,
+    /// Keep only rows where COLUMN equals VALUE, e.g. `direction=drying` (repeatable).
+    #[arg(long, value_name = "COLUMN=VALUE")]
+    pub filter: Vec<String>,
+    /// Van Genuchten: fixed residual saturation S_res (0–1).
+    #[arg(long, default_value_t = 0.0)]
+    pub residual: f64,
+    /// Fredlund–Xing: residual suction ψ_r of the correction factor ("1500kPa"; a bare
+    /// number is Pa), or "none" for C(ψ) = 1.
+    #[arg(long, default_value = "1500kPa")]
+    pub psi_r: String,
+    /// Print one JSON object instead of the text report.
+    #[arg(long)]
+    pub json: bool,
+    /// Write a plot of data and fit to FILE (.png and .svg).
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+}
+
+/// Model-specific fixed settings and derived quantities shown with a fit.
+trait Report: Curve {
+    /// Fixed (not fitted) settings.
+    fn fixed(&self) -> Vec<(&'static str, Value)> {
+        Vec::new()
+    }
+    /// Quantities derived from the fitted parameters.
+    fn derived(&self) -> Vec<(&'static str, f64)> {
+        Vec::new()
+    }
+}
+
+impl Report for Hyperbolic {
+    fn derived(&self) -> Vec<(&'static str, f64)> {
+        vec![
+            ("initial_slope", self.initial_slope()),
+            ("asymptote_kpa", self.asymptote_kpa()),
+        ]
+    }
+}
+
+impl Report for Lu2010 {
+    fn derived(&self) -> Vec<(&'static str, f64)> {
+        self.peak().map_or_else(Vec::new, |(su, s)| {
+            vec![("peak_suction_kpa", su), ("peak_suction_stress_kpa", s)]
+        })
+    }
+}
+
+impl Report for KhaliliKhabbaz {
+    fn fixed(&self) -> Vec<(&'static str, Value)> {
+        vec![("exponent", json!(KhaliliKhabbaz::EXPONENT))]
+    }
+}
+
+impl Report for VanGenuchten {
+    fn fixed(&self) -> Vec<(&'static str, Value)> {
+        vec![("s_res", json!(self.s_res))]
+    }
+    fn derived(&self) -> Vec<(&'static str, f64)> {
+        vec![("m", self.m())]
+    }
+}
+
+impl Report for FredlundXing {
+    fn fixed(&self) -> Vec<(&'static str, Value)> {
+        vec![("psi_r_kpa", json!(self.psi_r_kpa))]
+    }
+}
 
 /// Run the command.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`sscc fit` is not implemented yet")
+pub fn run(args: Args) -> Result<()> {
+    match args.model {
+        ModelName::Hyperbolic => fit_and_report(&args, Hyperbolic::new(1.0, 1e-3)),
+        ModelName::Lu2010 => fit_and_report(&args, Lu2010::new(0.1, 2.0)),
+        ModelName::KhaliliKhabbaz => fit_and_report(&args, KhaliliKhabbaz::new(10.0)),
+        ModelName::VanGenuchten => {
+            if !(0.0..1.0).contains(&args.residual) {
+                return Err(input_error!(
+                    "--residual {}: the residual saturation must be in [0, 1)",
+                    args.residual
+                ));
+            }
+            fit_and_report(
+                &args,
+                VanGenuchten::new(0.1, 2.0).with_residual(args.residual),
+            )
+        }
+        ModelName::FredlundXing => {
+            let psi_r_kpa = if args.psi_r.trim().eq_ignore_ascii_case("none") {
+                None
+            } else {
+                let p = pressures_kpa("--psi-r", &args.psi_r)?[0];
+                if p <= 0.0 {
+                    return Err(input_error!("--psi-r {}: must be positive", args.psi_r));
+                }
+                Some(p)
+            };
+            let template = FredlundXing {
+                psi_r_kpa,
+                ..FredlundXing::new(10.0, 1.0, 1.0)
+            };
+            fit_and_report(&args, template)
+        }
+    }
+}
+
+fn fit_and_report<C: Report>(args: &Args, template: C) -> Result<()> {
+    let y_col = args.y.clone().unwrap_or_else(|| {
+        if args.model.is_swcc() {
+            "saturation".into()
+        } else {
+            "suction_stress_kpa".into()
+        }
+    });
+    let mut table = Table::read(&args.data)?;
+    for f in &args.filter {
+        table.retain_spec(f)?;
+    }
+    let mut names = vec![args.x.as_str(), y_col.as_str()];
+    if let Some(w) = &args.weights {
+        names.push(w);
+    }
+    let cols = table.numeric(&names)?;
+    let (x, y) = (&cols.values[0], &cols.values[1]);
+    let w = args.weights.as_ref().map(|_| cols.values[2].as_slice());
+    let result = fit(&template, x, y, w).map_err(|e| match e {
+        FitError::BadPoint { index, what } => {
+            input_error!("{} line {}: {what}", args.data.display(), cols.lines[index])
+        }
+        other => input_error!("{}: {other}", args.data.display()),
+    })?;
+
+    let mut warnings = cols.skipped.clone();
+    warnings.extend(result.warnings.iter().cloned());
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
+    if let Some(path) = &args.plot {
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        }
+        plot(path, args, &y_col, x, y, &result)?;
+        if !args.json {
+            println!("plot: {} and .svg", path.with_extension("png").display());
+        }
+    }
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&to_json(args, &y_col, &result, &warnings))?
+        );
+    } else {
+        print_text(args, &y_col, &result);
+    }
+    Ok(())
+}
+
+fn named(names: &[&str], values: impl Iterator<Item = Value>) -> Value {
+    Value::Object(
+        names
+            .iter()
+            .map(|n| n.to_string())
+            .zip(values)
+            .collect::<Map<_, _>>(),
+    )
+}
+
+fn to_json<C: Report>(args: &Args, y_col: &str, r: &FitResult<C>, warnings: &[String]) -> Value {
+    let fixed: Map<String, Value> = r
+        .model
+        .fixed()
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), v))
+        .collect();
+    let derived: Map<String, Value> = r
+        .model
+        .derived()
+        .into_iter()
+        .map(|(k, v)| (k.to_string(), json!(v)))
+        .collect();
+    json!({
+        "model": args.model.id(),
+        "data": args.data.display().to_string(),
+        "x_column": args.x,
+        "y_column": y_col,
+        "weights_column": args.weights,
+        "parameters": named(&r.names, r.values.iter().map(|v| json!(v))),
+        "std_errors": named(&r.names, r.std_errors.iter().map(|v| json!(v))),
+        "ci95": named(&r.names, r.ci95.iter().map(|v| json!(v))),
+        "fixed": fixed,
+        "derived": derived,
+        "r2": r.r2,
+        "rmse": r.rmse,
+        "n_points": r.n_points,
+        "warnings": warnings,
+    })
+}
+
+fn print_text<C: Report>(args: &Args, y_col: &str, r: &FitResult<C>) {
+    println!(
+        "{} fit to {} ({} → {}, {} points{})",
+        args.model.id(),
+        args.data.display(),
+        args.x,
+        y_col,
+        r.n_points,
+        args.weights
+            .as_ref()
+            .map_or(String::new(), |w| format!(", weights {w}"))
+    );
+    for j in 0..r.names.len() {
+        let se = r.std_errors[j].map_or("(no s.e.)".to_string(), |s| format!("± {s:.3e}"));
+        let ci = r.ci95[j].map_or(String::new(), |c| format!("  (95 % CI ± {c:.3e})"));
+        println!("  {:<14} = {:<12.6e} {se}{ci}", r.names[j], r.values[j]);
+    }
+    for (k, v) in r.model.fixed() {
+        println!("  {k:<14} = {v} (fixed)");
+    }
+    for (k, v) in r.model.derived() {
+        println!("  {k:<14} = {v:.6e} (derived)");
+    }
+    println!(
+        "  R² = {:.6}, RMSE = {:.4e} (units of {y_col})",
+        r.r2, r.rmse
+    );
+}
+
+fn axis_label(column: &str) -> String {
+    match column {
+        "suction_kpa" => "Suction Su (kPa)".into(),
+        "suction_stress_kpa" => "Suction stress σs (kPa)".into(),
+        "saturation" => "Degree of saturation Sr (-)".into(),
+        other => other.into(),
+    }
+}
+
+fn plot<C: Report>(
+    path: &std::path::Path,
+    args: &Args,
+    y_col: &str,
+    x: &[f64],
+    y: &[f64],
+    r: &FitResult<C>,
+) -> Result<()> {
+    let lo = x
+        .iter()
+        .copied()
+        .filter(|&v| v > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let hi = x.iter().copied().fold(0.0, f64::max);
+    let log = lo.is_finite() && hi > 100.0 * lo;
+    let n = 200;
+    let curve: Vec<(f64, f64)> = (0..=n)
+        .map(|i| {
+            let t = i as f64 / n as f64;
+            let su = if log { lo * (hi / lo).powf(t) } else { hi * t };
+            (su, r.model.value(su))
+        })
+        .collect();
+    let params: Vec<String> = r
+        .names
+        .iter()
+        .zip(&r.values)
+        .map(|(n, v)| format!("{n} = {v:.4}"))
+        .collect();
+    let mut fig = Figure::new(
+        format!("{} fit: {}", args.model.id(), params.join(", ")),
+        axis_label(&args.x),
+        axis_label(y_col),
+    )
+    .with(Series::new(
+        args.data
+            .file_name()
+            .map_or("data".into(), |f| f.to_string_lossy().into_owned()),
+        x.iter().copied().zip(y.iter().copied()).collect(),
+        Style::Points,
+    ))
+    .with(Series::new(
+        format!("{} (R² = {:.4})", args.model.id(), r.r2),
+        curve,
+        Style::Line,
+    ));
+    if log {
+        fig = fig.log_x();
+    }
+    fig.save(path)
 }

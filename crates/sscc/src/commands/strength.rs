@@ -1,10 +1,202 @@
-//! `sscc strength` (not implemented yet).
+//! `sscc strength`: shear strength versus suction by the SSCC form (paper Eq. 8) and by
+//! extended Mohr–Coulomb (Eq. 7) with the tan φ^b the SSCC implies, for a built-in soil
+//! or for any c', φ', a, b.
+
+use crate::input_error;
+use crate::units::{Dimension, parse_list, parse_quantity};
+use anyhow::Result;
+use models::strength::StrengthPoint;
+use models::{Hyperbolic, MohrCoulomb, find_soil};
+use serde_json::json;
 
 /// Arguments of `sscc strength`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Built-in soil (see `sscc soils`); the flags below override its values.
+    #[arg(long)]
+    pub soil: Option<String>,
+    /// Suction, or a comma-separated list ("0,100,500kPa": a unit on the last item
+    /// applies to all). Unit strings as usual; a bare number is Pa (SI).
+    #[arg(long, allow_hyphen_values = true)]
+    pub suction: String,
+    /// Net normal stress σ − u_a ("100kPa"; a bare number is Pa).
+    #[arg(long, default_value = "0kPa", allow_hyphen_values = true)]
+    pub net_stress: String,
+    /// Effective cohesion c' ("10kPa"; a bare number is Pa).
+    #[arg(long)]
+    pub c_prime: Option<String>,
+    /// Effective friction angle φ' ("25.5", "25.5deg", "0.445rad"; bare = degrees).
+    #[arg(long)]
+    pub phi_prime: Option<String>,
+    /// SSCC parameter a (dimensionless; default 1 without --soil).
+    #[arg(long)]
+    pub a: Option<f64>,
+    /// SSCC parameter b in 1/kPa, as the paper tabulates (e.g. 1.67e-3).
+    #[arg(long)]
+    pub b: Option<f64>,
+    /// Use this constant φ^b in Eq. 7 (bare = degrees) instead of the secant
+    /// tan φ^b = σ_s/Su·tan φ' implied by the SSCC.
+    #[arg(long)]
+    pub phi_b: Option<String>,
+    /// Print JSON: one object for one suction, an array for a list.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parse a pressure or list of pressures given to `flag` and return kPa. Unit strings
+/// are read as usual; a list without any unit is taken as Pa (the project's SI rule)
+/// and a note on stderr says so, since kPa is the usual intent.
+pub(crate) fn pressures_kpa(flag: &str, text: &str) -> Result<Vec<f64>> {
+    let pa = parse_list(text, Dimension::Pressure).map_err(|e| input_error!("{flag}: {e}"))?;
+    if !text
+        .chars()
+        .any(|c| c.is_alphabetic() && c != 'e' && c != 'E')
+    {
+        eprintln!(
+            "note: {flag} {text}: a bare number is Pa (SI), i.e. {} kPa; write e.g. \"{text}kPa\" for kilopascals",
+            pa.iter()
+                .map(|p| format!("{}", p / 1e3))
+                .collect::<Vec<_>>()
+                .join(",")
+        );
+    }
+    Ok(pa.into_iter().map(|p| p / 1e3).collect())
+}
+
+fn angle_deg(flag: &str, text: &str) -> Result<f64> {
+    parse_quantity(text, Dimension::Angle)
+        .map(f64::to_degrees)
+        .map_err(|e| input_error!("{flag}: {e}"))
+}
+
+/// The soil's label, SSCC and strength parameters from --soil and the override flags.
+fn soil_parameters(args: &Args) -> Result<(String, Hyperbolic, MohrCoulomb)> {
+    let soil = match &args.soil {
+        Some(name) => Some(find_soil(name).ok_or_else(|| {
+            input_error!(
+                "--soil {name:?}: unknown soil (known: {})",
+                models::SOILS
+                    .iter()
+                    .map(|s| s.name)
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        })?),
+        None => None,
+    };
+    let c = match &args.c_prime {
+        Some(t) => Some(pressures_kpa("--c-prime", t)?[0]),
+        None => soil.and_then(|s| s.strength).map(|m| m.c_prime_kpa),
+    };
+    let phi = match &args.phi_prime {
+        Some(t) => Some(angle_deg("--phi-prime", t)?),
+        None => soil.and_then(|s| s.strength).map(|m| m.phi_prime_deg),
+    };
+    let (Some(c), Some(phi)) = (c, phi) else {
+        return Err(match soil {
+            Some(s) => input_error!(
+                "soil {} has no strength parameters in the paper ({}): give --c-prime and --phi-prime",
+                s.name,
+                s.table
+            ),
+            None => input_error!("give --soil NAME, or --c-prime, --phi-prime and --b"),
+        });
+    };
+    let a = args.a.or(soil.map(|s| s.sscc.a)).unwrap_or(1.0);
+    let b = args
+        .b
+        .or(soil.map(|s| s.sscc.b_per_kpa))
+        .ok_or_else(|| input_error!("--b (1/kPa) is needed without --soil"))?;
+    if !(a > 0.0 && b >= 0.0 && c >= 0.0 && phi > 0.0 && phi < 90.0) {
+        return Err(input_error!(
+            "need a > 0, b ≥ 0, c' ≥ 0 and 0 < φ' < 90°; got a = {a}, b = {b}/kPa, c' = {c} kPa, φ' = {phi}°"
+        ));
+    }
+    let label = soil.map_or("custom soil".to_string(), |s| s.name.to_string());
+    Ok((label, Hyperbolic::new(a, b), MohrCoulomb::new(c, phi)))
+}
 
 /// Run the command.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`sscc strength` is not implemented yet")
+pub fn run(args: Args) -> Result<()> {
+    let (label, sscc, mc) = soil_parameters(&args)?;
+    let suctions = pressures_kpa("--suction", &args.suction)?;
+    if let Some(s) = suctions.iter().find(|&&s| s < 0.0) {
+        return Err(input_error!(
+            "--suction: {s} kPa is negative (suction Su = u_a − u_w ≥ 0)"
+        ));
+    }
+    let net = pressures_kpa("--net-stress", &args.net_stress)?[0];
+    let tan_phi_b = args
+        .phi_b
+        .as_ref()
+        .map(|t| angle_deg("--phi-b", t).map(|d| d.to_radians().tan()))
+        .transpose()?;
+    let points: Vec<StrengthPoint> = suctions
+        .iter()
+        .map(|&su| mc.evaluate(&sscc, net, su, tan_phi_b))
+        .collect();
+
+    if args.json {
+        let objects: Vec<_> = points
+            .iter()
+            .map(|p| {
+                let mut v = serde_json::to_value(p).expect("plain numbers serialise");
+                let extra = json!({
+                    "soil": label,
+                    "c_prime_kpa": mc.c_prime_kpa,
+                    "phi_prime_deg": mc.phi_prime_deg,
+                    "a": sscc.a,
+                    "b_per_kpa": sscc.b_per_kpa,
+                    "phi_b": if tan_phi_b.is_some() { "constant" } else { "secant" },
+                });
+                if let (Some(o), Some(e)) = (v.as_object_mut(), extra.as_object()) {
+                    o.extend(e.clone());
+                }
+                v
+            })
+            .collect();
+        let out = if objects.len() == 1 {
+            objects[0].clone()
+        } else {
+            serde_json::Value::Array(objects)
+        };
+        println!("{}", serde_json::to_string_pretty(&out)?);
+        return Ok(());
+    }
+
+    println!(
+        "{label}: c' = {} kPa, φ' = {}°, a = {}, b = {:e} /kPa, net stress {net} kPa; φ^b {}",
+        mc.c_prime_kpa,
+        mc.phi_prime_deg,
+        sscc.a,
+        sscc.b_per_kpa,
+        if tan_phi_b.is_some() {
+            "constant (--phi-b)"
+        } else {
+            "secant, tan φ^b = σ_s/Su·tan φ'"
+        }
+    );
+    println!(
+        "{:>12} {:>18} {:>8} {:>10} {:>10} {:>10} {:>20}",
+        "suction_kpa",
+        "suction_stress_kpa",
+        "chi",
+        "tau_kpa",
+        "tan_phi_b",
+        "phi_b_deg",
+        "tau_extended_mc_kpa"
+    );
+    for p in &points {
+        println!(
+            "{:>12.4} {:>18.4} {:>8.4} {:>10.4} {:>10.5} {:>10.3} {:>20.4}",
+            p.suction_kpa,
+            p.suction_stress_kpa,
+            p.chi,
+            p.tau_kpa,
+            p.tan_phi_b,
+            p.phi_b_deg,
+            p.tau_extended_mc_kpa
+        );
+    }
+    Ok(())
 }
