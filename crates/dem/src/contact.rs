@@ -1,0 +1,164 @@
+//! Contact geometry and the paper's contact law: linear normal spring
+//! k_n = 2E·R1R2/(R1+R2), incremental tangential spring k_s = α·k_n with Coulomb
+//! limit μ = tan φ_p, no rolling resistance.
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use crate::cell::Cell;
+use crate::material::Material;
+use crate::neighbours::Pairs;
+use crate::par::CHUNK;
+use crate::state::State;
+use crate::stress::PairSums;
+
+/// Gap tolerance, relative to r_i + r_j, within which two spheres count as touching:
+/// exactly touching lattice spheres stay in contact despite rounding.
+pub const TOUCH_TOLERANCE: f64 = 1e-9;
+
+/// Contact-law constants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContactLaw {
+    /// Contact modulus E (Pa).
+    pub young: f64,
+    /// α = k_s/k_n.
+    pub stiffness_ratio: f64,
+    /// Coulomb coefficient μ.
+    pub mu: f64,
+}
+
+impl ContactLaw {
+    /// The law of a material.
+    pub fn new(m: &Material) -> Self {
+        ContactLaw {
+            young: m.young,
+            stiffness_ratio: m.stiffness_ratio,
+            mu: m.friction_coefficient(),
+        }
+    }
+
+    /// Normal stiffness k_n = 2E·r1·r2/(r1 + r2) (N/m).
+    #[inline]
+    pub fn normal_stiffness(&self, r1: f64, r2: f64) -> f64 {
+        2.0 * self.young * r1 * r2 / (r1 + r2)
+    }
+}
+
+/// Per-pair results of the geometry and force stages (structure of arrays).
+#[derive(Debug, Clone, Default)]
+pub struct PairBuffers {
+    /// Unit branch vector from centre i to centre j.
+    pub normal: Vec<DVec3>,
+    /// Centre distance |l| (m).
+    pub dist: Vec<f64>,
+    /// Total force on j (contact + capillary), −force on i (N).
+    pub force: Vec<DVec3>,
+    /// n × F_s: the torque on each sphere is −r·(n × F_s).
+    pub moment: Vec<DVec3>,
+}
+
+impl PairBuffers {
+    /// Resize to `n` pairs.
+    pub fn resize(&mut self, n: usize) {
+        self.normal.resize(n, DVec3::ZERO);
+        self.dist.resize(n, 0.0);
+        self.force.resize(n, DVec3::ZERO);
+        self.moment.resize(n, DVec3::ZERO);
+    }
+}
+
+/// Whether spheres of radii `ri`, `rj` at centre distance `dist` touch or overlap.
+#[inline]
+pub fn touching(ri: f64, rj: f64, dist: f64) -> bool {
+    dist - ri - rj <= TOUCH_TOLERANCE * (ri + rj)
+}
+
+/// Contact geometry stage: unit normals and centre distances of all listed pairs.
+pub fn geometry(pairs: &Pairs, pos: &[DVec3], cell: &Cell, buf: &mut PairBuffers) {
+    (
+        buf.normal.par_chunks_mut(CHUNK),
+        buf.dist.par_chunks_mut(CHUNK),
+    )
+        .into_par_iter()
+        .enumerate()
+        .for_each(|(c, (normal, dist))| {
+            let base = c * CHUNK;
+            for k in 0..normal.len() {
+                let p = base + k;
+                let l = pos[pairs.j[p] as usize] + cell.image_offset(pairs.shift[p])
+                    - pos[pairs.i[p] as usize];
+                let d = l.length();
+                dist[k] = d;
+                normal[k] = l / d;
+            }
+        });
+}
+
+/// Contact force stage: normal and tangential forces of touching pairs (zero for the
+/// others, whose tangential history is reset), their Love–Weber sums, and the
+/// servo stiffness Σ k_n n_k² l_k².
+///
+/// `dt` is the time over which the relative velocity advances the tangential spring
+/// (0 re-evaluates forces without advancing history).
+pub fn forces(
+    law: &ContactLaw,
+    state: &State,
+    cell: &Cell,
+    dt: f64,
+    pairs: &mut Pairs,
+    buf: &mut PairBuffers,
+) -> PairSums {
+    let (pi, pj) = (&pairs.i, &pairs.j);
+    let (normal, dist) = (&buf.normal, &buf.dist);
+    let sums: Vec<PairSums> = (
+        pairs.shear.par_chunks_mut(CHUNK),
+        buf.force.par_chunks_mut(CHUNK),
+        buf.moment.par_chunks_mut(CHUNK),
+    )
+        .into_par_iter()
+        .enumerate()
+        .map(|(c, (shear, force, moment))| {
+            let base = c * CHUNK;
+            let mut acc = PairSums::default();
+            for k in 0..shear.len() {
+                let p = base + k;
+                let (i, j) = (pi[p] as usize, pj[p] as usize);
+                let (ri, rj) = (state.radius[i], state.radius[j]);
+                let (n, d) = (normal[p], dist[p]);
+                if !touching(ri, rj, d) {
+                    shear[k] = DVec3::ZERO;
+                    force[k] = DVec3::ZERO;
+                    moment[k] = DVec3::ZERO;
+                    continue;
+                }
+                let kn = law.normal_stiffness(ri, rj);
+                let fn_ = kn * (ri + rj - d).max(0.0);
+                // Relative velocity of j's contact point with respect to i's.
+                let l = n * d;
+                let v = state.vel[j] - state.vel[i] + cell.strain_rate * l
+                    - (state.angvel[i] * ri + state.angvel[j] * rj).cross(n);
+                let vt = v - n * v.dot(n);
+                // Rotate the spring into the new tangent plane, keeping its magnitude.
+                let old = shear[k];
+                let mut fs = old - n * old.dot(n);
+                let len2 = fs.length_squared();
+                if len2 > 0.0 {
+                    fs *= (old.length_squared() / len2).sqrt();
+                }
+                fs -= vt * (law.stiffness_ratio * kn * dt);
+                let limit = law.mu * fn_;
+                let fs_len2 = fs.length_squared();
+                if fs_len2 > limit * limit {
+                    fs *= limit / fs_len2.sqrt();
+                }
+                shear[k] = fs;
+                let f = n * fn_ + fs;
+                force[k] = f;
+                moment[k] = n.cross(fs);
+                acc.add_pair(f, l, kn);
+            }
+            acc
+        })
+        .collect();
+    PairSums::total(&sums)
+}

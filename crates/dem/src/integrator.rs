@@ -1,0 +1,81 @@
+//! Integration stage: gather pair forces per sphere, damp, leapfrog, and apply the
+//! cell's affine deformation.
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use crate::cell::Cell;
+use crate::damping::cundall;
+use crate::neighbours::Adjacency;
+use crate::par::CHUNK;
+use crate::state::State;
+
+/// What one integration step reads besides the state.
+#[derive(Debug, Clone, Copy)]
+pub struct StepInput<'a> {
+    /// Time step (s).
+    pub dt: f64,
+    /// Cundall damping coefficient.
+    pub damping: f64,
+    /// Per-sphere pair entries.
+    pub adjacency: &'a Adjacency,
+    /// Total force on j of each pair (N).
+    pub pair_force: &'a [DVec3],
+    /// n × F_s of each pair.
+    pub pair_moment: &'a [DVec3],
+    /// Positions at the last neighbour-list build.
+    pub reference: &'a [DVec3],
+    /// Cell size at the last neighbour-list build.
+    pub reference_size: DVec3,
+}
+
+/// Advance spheres and cell by one leapfrog step: v(t+dt/2) = v(t−dt/2) + dt·F̃/m,
+/// x(t+dt) = (x(t) + dt·v)∘(1 + ε̇·dt), L(t+dt) = L(t)∘(1 + ε̇·dt), with F̃ the damped
+/// resultant. Stores the undamped resultants in the state and returns the largest
+/// squared non-affine displacement since the last neighbour-list build.
+pub fn step(state: &mut State, cell: &mut Cell, input: &StepInput) -> f64 {
+    let dt = input.dt;
+    let scale = DVec3::ONE + cell.strain_rate * dt;
+    let new_size = cell.size * scale;
+    let ref_scale = new_size / input.reference_size;
+    let (radius, inv_mass, inv_inertia) = (&state.radius, &state.inv_mass, &state.inv_inertia);
+    let maxima: Vec<f64> = (
+        state.pos.par_chunks_mut(CHUNK),
+        state.vel.par_chunks_mut(CHUNK),
+        state.angvel.par_chunks_mut(CHUNK),
+        state.force.par_chunks_mut(CHUNK),
+        state.torque.par_chunks_mut(CHUNK),
+    )
+        .into_par_iter()
+        .enumerate()
+        .map(|(c, (pos, vel, angvel, force, torque))| {
+            let base = c * CHUNK;
+            let mut max2 = 0.0f64;
+            for k in 0..pos.len() {
+                let s = base + k;
+                let mut f = DVec3::ZERO;
+                let mut m = DVec3::ZERO;
+                for &e in input.adjacency.row(s) {
+                    let p = (e >> 1) as usize;
+                    let fp = input.pair_force[p];
+                    f += if e & 1 == 1 { fp } else { -fp };
+                    m += input.pair_moment[p];
+                }
+                let t = m * -radius[s];
+                force[k] = f;
+                torque[k] = t;
+                let (im, ii) = (inv_mass[s], inv_inertia[s]);
+                let v_now = vel[k] + f * (0.5 * dt * im);
+                vel[k] += cundall(f, v_now, input.damping) * (dt * im);
+                let w_now = angvel[k] + t * (0.5 * dt * ii);
+                angvel[k] += cundall(t, w_now, input.damping) * (dt * ii);
+                let x = (pos[k] + vel[k] * dt) * scale;
+                pos[k] = x;
+                max2 = max2.max((x - input.reference[s] * ref_scale).length_squared());
+            }
+            max2
+        })
+        .collect();
+    cell.size = new_size;
+    maxima.into_iter().fold(0.0, f64::max)
+}

@@ -1,0 +1,320 @@
+//! Neighbour search: periodic cell lists with a Verlet skin, the pair list and its
+//! history, and the per-sphere CSR adjacency used to gather pair forces.
+//!
+//! A pair (i < j, image shift s) is listed when its centre distance is below
+//! r_i + r_j + range + skin, where `range` is the extra interaction range (the largest
+//! capillary rupture gap). The list is rebuilt when the largest non-affine displacement
+//! and the cell strain since the last build could have used up the skin. History
+//! (tangential spring, bridge flag) is carried across rebuilds by matching (i, j, s).
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use crate::cell::Cell;
+use crate::par::CHUNK;
+use crate::state::State;
+
+/// The pair list in structure-of-arrays form, with the history carried across rebuilds.
+#[derive(Debug, Clone, Default)]
+pub struct Pairs {
+    /// First sphere of each pair (the smaller index).
+    pub i: Vec<u32>,
+    /// Second sphere of each pair.
+    pub j: Vec<u32>,
+    /// Periodic image of j: branch vector l = x_j + s∘L − x_i.
+    pub shift: Vec<[i8; 3]>,
+    /// Tangential spring force on j (N), history.
+    pub shear: Vec<DVec3>,
+    /// Whether the pair holds a liquid bridge, history.
+    pub bridge: Vec<bool>,
+}
+
+impl Pairs {
+    /// Number of pairs.
+    pub fn len(&self) -> usize {
+        self.i.len()
+    }
+
+    /// True when the list is empty.
+    pub fn is_empty(&self) -> bool {
+        self.i.is_empty()
+    }
+}
+
+/// Per-sphere list of pair entries (compressed sparse rows): entry `e` means pair
+/// `e >> 1`, with the sphere as its j (`e & 1 == 1`) or its i.
+#[derive(Debug, Clone, Default)]
+pub struct Adjacency {
+    /// Row starts, one per sphere plus one.
+    pub offsets: Vec<u32>,
+    /// Entries `pair << 1 | side`.
+    pub entries: Vec<u32>,
+}
+
+impl Adjacency {
+    fn build(n: usize, pairs: &Pairs) -> Self {
+        let mut offsets = vec![0u32; n + 1];
+        for (&i, &j) in pairs.i.iter().zip(&pairs.j) {
+            offsets[i as usize + 1] += 1;
+            offsets[j as usize + 1] += 1;
+        }
+        for k in 0..n {
+            offsets[k + 1] += offsets[k];
+        }
+        let mut fill = offsets.clone();
+        let mut entries = vec![0u32; 2 * pairs.len()];
+        for (p, (&i, &j)) in pairs.i.iter().zip(&pairs.j).enumerate() {
+            let p = p as u32;
+            entries[fill[i as usize] as usize] = p << 1;
+            fill[i as usize] += 1;
+            entries[fill[j as usize] as usize] = (p << 1) | 1;
+            fill[j as usize] += 1;
+        }
+        Adjacency { offsets, entries }
+    }
+
+    /// Entries of sphere `s`.
+    #[inline]
+    pub fn row(&self, s: usize) -> &[u32] {
+        &self.entries[self.offsets[s] as usize..self.offsets[s + 1] as usize]
+    }
+}
+
+/// Verlet-list bookkeeping: skin, extra range, reference configuration of the last
+/// build, and the adjacency of the current list.
+#[derive(Debug, Clone)]
+pub struct Neighbours {
+    skin: f64,
+    range: f64,
+    r_max: f64,
+    ref_pos: Vec<DVec3>,
+    ref_size: DVec3,
+    max_disp2: f64,
+    stale: bool,
+    rebuilds: u64,
+    adjacency: Adjacency,
+}
+
+impl Neighbours {
+    /// Bookkeeping for spheres of largest radius `r_max`, with a Verlet `skin` and an
+    /// extra interaction `range` (both in m). The first call to
+    /// [`Neighbours::needs_rebuild`] asks for a build.
+    pub fn new(skin: f64, range: f64, r_max: f64) -> Self {
+        Neighbours {
+            skin,
+            range,
+            r_max,
+            ref_pos: Vec::new(),
+            ref_size: DVec3::ONE,
+            max_disp2: 0.0,
+            stale: true,
+            rebuilds: 0,
+            adjacency: Adjacency::default(),
+        }
+    }
+
+    /// Extra interaction range beyond contact (m).
+    pub fn range(&self) -> f64 {
+        self.range
+    }
+
+    /// Set the extra interaction range (m); the list is rebuilt at the next step.
+    pub fn set_range(&mut self, range: f64) {
+        if range != self.range {
+            self.range = range;
+            self.stale = true;
+        }
+    }
+
+    /// Verlet skin (m).
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// Number of builds so far.
+    pub fn rebuilds(&self) -> u64 {
+        self.rebuilds
+    }
+
+    /// Adjacency of the current pair list.
+    pub fn adjacency(&self) -> &Adjacency {
+        &self.adjacency
+    }
+
+    /// Reference positions of the last build (for the displacement check).
+    pub fn reference(&self) -> (&[DVec3], DVec3) {
+        (&self.ref_pos, self.ref_size)
+    }
+
+    /// Record the largest squared non-affine displacement since the last build.
+    pub fn set_max_displacement2(&mut self, d2: f64) {
+        self.max_disp2 = d2;
+    }
+
+    /// Largest pair cutoff distance (m).
+    fn cutoff(&self) -> f64 {
+        2.0 * self.r_max + self.range + self.skin
+    }
+
+    /// Whether the list may miss a pair: twice the largest displacement plus the cell
+    /// strain times the cutoff exceeds the skin.
+    pub fn needs_rebuild(&self, cell: &Cell) -> bool {
+        if self.stale {
+            return true;
+        }
+        let strain = (cell.size / self.ref_size - DVec3::ONE).abs().max_element();
+        2.0 * self.max_disp2.sqrt() + strain * self.cutoff() > self.skin
+    }
+
+    /// Wrap positions into the cell, rebuild the pair list carrying history over, and
+    /// rebuild the adjacency.
+    pub fn rebuild(&mut self, state: &mut State, cell: &Cell, pairs: &mut Pairs) {
+        let n = state.len();
+        let images: Vec<[i32; 3]> = state
+            .pos
+            .iter_mut()
+            .map(|x| {
+                let (w, im) = cell.wrap(*x);
+                *x = w;
+                im.to_array()
+            })
+            .collect();
+        let fresh = self.search(state, cell);
+        *pairs = carry_history(n, pairs, &images, fresh);
+        self.adjacency = Adjacency::build(n, pairs);
+        self.ref_pos.clone_from(&state.pos);
+        self.ref_size = cell.size;
+        self.max_disp2 = 0.0;
+        self.stale = false;
+        self.rebuilds += 1;
+    }
+
+    /// All pairs (i < j, shift) within their cutoff, sorted by (i, j, shift).
+    fn search(&self, state: &State, cell: &Cell) -> Vec<(u32, u32, [i8; 3])> {
+        let cutoff = self.cutoff();
+        let nb = (cell.size / cutoff)
+            .floor()
+            .max(DVec3::ONE)
+            .min(DVec3::splat(1024.0));
+        let nbi = nb.as_ivec3();
+        let bin_size = cell.size / nb;
+        let reach = (DVec3::splat(cutoff) / bin_size).ceil().as_ivec3();
+        let n_bins = (nbi.x * nbi.y * nbi.z) as usize;
+        let bin_of = |x: DVec3| -> [i32; 3] {
+            let b = (x / bin_size)
+                .floor()
+                .as_ivec3()
+                .clamp(glam::IVec3::ZERO, nbi - 1);
+            b.to_array()
+        };
+        let flat = |b: [i32; 3]| ((b[2] * nbi.y + b[1]) * nbi.x + b[0]) as usize;
+        // Counting sort of spheres into bins (in index order within a bin).
+        let mut start = vec![0u32; n_bins + 1];
+        let bins: Vec<usize> = state.pos.iter().map(|&x| flat(bin_of(x))).collect();
+        for &b in &bins {
+            start[b + 1] += 1;
+        }
+        for b in 0..n_bins {
+            start[b + 1] += start[b];
+        }
+        let mut fill = start.clone();
+        let mut members = vec![0u32; state.len()];
+        for (s, &b) in bins.iter().enumerate() {
+            members[fill[b] as usize] = s as u32;
+            fill[b] += 1;
+        }
+        let (pos, rad) = (&state.pos, &state.radius);
+        let extra = self.range + self.skin;
+        let n = state.len();
+        let chunks: Vec<Vec<(u32, u32, [i8; 3])>> = (0..n.div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                let mut out = Vec::new();
+                let mut row = Vec::new();
+                for i in c * CHUNK..((c + 1) * CHUNK).min(n) {
+                    let (xi, ri) = (pos[i], rad[i]);
+                    let bi = bin_of(xi);
+                    row.clear();
+                    for oz in -reach.z..=reach.z {
+                        for oy in -reach.y..=reach.y {
+                            for ox in -reach.x..=reach.x {
+                                let ub = [bi[0] + ox, bi[1] + oy, bi[2] + oz];
+                                let mut b = [0i32; 3];
+                                let mut shift = [0i8; 3];
+                                for k in 0..3 {
+                                    b[k] = ub[k].rem_euclid(nbi[k]);
+                                    shift[k] = ub[k].div_euclid(nbi[k]) as i8;
+                                }
+                                let off = cell.image_offset(shift);
+                                let fb = flat(b);
+                                for &j in &members[start[fb] as usize..start[fb + 1] as usize] {
+                                    if (j as usize) <= i {
+                                        continue;
+                                    }
+                                    let l = pos[j as usize] + off - xi;
+                                    let cut = ri + rad[j as usize] + extra;
+                                    if l.length_squared() < cut * cut {
+                                        row.push((j, shift));
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    row.sort_unstable();
+                    out.extend(row.iter().map(|&(j, s)| (i as u32, j, s)));
+                }
+                out
+            })
+            .collect();
+        chunks.concat()
+    }
+}
+
+/// The new pair list, with history taken from the old list where (i, j, shift) match;
+/// old shifts are first translated by the images removed when wrapping.
+fn carry_history(
+    n: usize,
+    old: &Pairs,
+    images: &[[i32; 3]],
+    fresh: Vec<(u32, u32, [i8; 3])>,
+) -> Pairs {
+    // Old pairs are sorted by i: row starts per sphere.
+    let mut start = vec![0usize; n + 1];
+    for &i in &old.i {
+        start[i as usize + 1] += 1;
+    }
+    for k in 0..n {
+        start[k + 1] += start[k];
+    }
+    let translated: Vec<[i32; 3]> = (0..old.len())
+        .map(|p| {
+            let (wi, wj) = (images[old.i[p] as usize], images[old.j[p] as usize]);
+            let s = old.shift[p];
+            [0, 1, 2].map(|k| s[k] as i32 + wj[k] - wi[k])
+        })
+        .collect();
+    let history: Vec<(DVec3, bool)> = fresh
+        .par_iter()
+        .map(|&(i, j, s)| {
+            let s = s.map(i32::from);
+            (start[i as usize]..start[i as usize + 1])
+                .find(|&p| old.j[p] == j && translated[p] == s)
+                .map_or((DVec3::ZERO, false), |p| (old.shear[p], old.bridge[p]))
+        })
+        .collect();
+    let mut pairs = Pairs {
+        i: Vec::with_capacity(fresh.len()),
+        j: Vec::with_capacity(fresh.len()),
+        shift: Vec::with_capacity(fresh.len()),
+        shear: Vec::with_capacity(fresh.len()),
+        bridge: Vec::with_capacity(fresh.len()),
+    };
+    for ((i, j, s), (shear, bridge)) in fresh.into_iter().zip(history) {
+        pairs.i.push(i);
+        pairs.j.push(j);
+        pairs.shift.push(s);
+        pairs.shear.push(shear);
+        pairs.bridge.push(bridge);
+    }
+    pairs
+}

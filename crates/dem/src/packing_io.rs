@@ -1,0 +1,206 @@
+//! Sphere packings and Yade's `SpherePack` text format.
+//!
+//! One sphere per line `x y z r` (m), an optional fifth column with Yade's clump id
+//! (−1 for a free sphere), `#` comments, and an optional first line
+//! `##PERIODIC:: Lx Ly Lz` giving the periodic cell.
+
+use std::fmt::Write as _;
+
+use glam::DVec3;
+use thiserror::Error;
+
+/// Spheres and their periodic cell.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Packing {
+    /// Centres (m).
+    pub positions: Vec<DVec3>,
+    /// Radii (m).
+    pub radii: Vec<f64>,
+    /// Cell edge lengths (m); zero when the packing is not periodic.
+    pub cell: DVec3,
+    /// Yade clump ids (−1 for free spheres), when the file had a fifth column.
+    pub clump: Option<Vec<i64>>,
+}
+
+/// A packing file that cannot be read.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum PackingError {
+    /// A malformed line.
+    #[error("packing line {line}: {message}")]
+    Line {
+        /// 1-based line number.
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// No sphere at all.
+    #[error("the packing has no spheres")]
+    Empty,
+}
+
+const PERIODIC: &str = "##PERIODIC::";
+
+fn numbers(fields: &[&str], line: usize) -> Result<Vec<f64>, PackingError> {
+    fields
+        .iter()
+        .map(|f| {
+            f.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| PackingError::Line {
+                    line,
+                    message: format!("{f:?} is not a finite number"),
+                })
+        })
+        .collect()
+}
+
+impl Packing {
+    /// Whether a periodic cell is set.
+    pub fn is_periodic(&self) -> bool {
+        self.cell.min_element() > 0.0
+    }
+
+    /// Number of spheres.
+    pub fn len(&self) -> usize {
+        self.radii.len()
+    }
+
+    /// True when there is no sphere.
+    pub fn is_empty(&self) -> bool {
+        self.radii.is_empty()
+    }
+
+    /// Solid volume Σ 4/3 π r³ (m³).
+    pub fn solid_volume(&self) -> f64 {
+        self.radii
+            .iter()
+            .map(|r| 4.0 / 3.0 * std::f64::consts::PI * r.powi(3))
+            .sum()
+    }
+
+    /// Read Yade's text format; errors name the 1-based line.
+    pub fn read_yade_text(text: &str) -> Result<Packing, PackingError> {
+        let mut p = Packing::default();
+        let mut clump = Vec::new();
+        let mut columns = None;
+        for (k, raw) in text.lines().enumerate() {
+            let line = k + 1;
+            let t = raw.trim();
+            if let Some(rest) = t.strip_prefix(PERIODIC) {
+                let fields: Vec<&str> = rest.split_whitespace().collect();
+                if fields.len() != 3 || !p.radii.is_empty() {
+                    return Err(PackingError::Line {
+                        line,
+                        message: "expected `##PERIODIC:: Lx Ly Lz` before the spheres".into(),
+                    });
+                }
+                let v = numbers(&fields, line)?;
+                if v.iter().any(|&x| x <= 0.0) {
+                    return Err(PackingError::Line {
+                        line,
+                        message: "cell lengths must be positive".into(),
+                    });
+                }
+                p.cell = DVec3::new(v[0], v[1], v[2]);
+                continue;
+            }
+            if t.is_empty() || t.starts_with('#') {
+                continue;
+            }
+            let fields: Vec<&str> = t.split_whitespace().collect();
+            if !(fields.len() == 4 || fields.len() == 5) {
+                return Err(PackingError::Line {
+                    line,
+                    message: format!("expected `x y z r [clump]`, found {} fields", fields.len()),
+                });
+            }
+            if *columns.get_or_insert(fields.len()) != fields.len() {
+                return Err(PackingError::Line {
+                    line,
+                    message: "every sphere line must have the same number of columns".into(),
+                });
+            }
+            let v = numbers(&fields[..4], line)?;
+            if v[3] <= 0.0 {
+                return Err(PackingError::Line {
+                    line,
+                    message: format!("radius {} must be positive", v[3]),
+                });
+            }
+            if let Some(c) = fields.get(4) {
+                clump.push(c.parse::<i64>().map_err(|_| PackingError::Line {
+                    line,
+                    message: format!("clump id {c:?} is not an integer"),
+                })?);
+            }
+            p.positions.push(DVec3::new(v[0], v[1], v[2]));
+            p.radii.push(v[3]);
+        }
+        if p.radii.is_empty() {
+            return Err(PackingError::Empty);
+        }
+        if columns == Some(5) {
+            p.clump = Some(clump);
+        }
+        Ok(p)
+    }
+
+    /// Write Yade's text format (shortest round-trip decimal representation).
+    pub fn to_yade_text(&self) -> String {
+        let mut s = String::with_capacity(64 * self.len() + 64);
+        if self.is_periodic() {
+            let _ = writeln!(
+                s,
+                "{PERIODIC} {} {} {}",
+                self.cell.x, self.cell.y, self.cell.z
+            );
+        }
+        for (k, (x, r)) in self.positions.iter().zip(&self.radii).enumerate() {
+            let _ = write!(s, "{} {} {} {}", x.x, x.y, x.z, r);
+            if let Some(c) = &self.clump {
+                let _ = write!(s, " {}", c[k]);
+            }
+            s.push('\n');
+        }
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip_with_cell_and_clumps() {
+        let text = "##PERIODIC:: 1 2 3\n# comment\n0.1 0.2 0.3 0.05 -1\n\n0.5 0.5 0.5 0.1 4\n";
+        let p = Packing::read_yade_text(text).unwrap();
+        assert_eq!(p.cell, DVec3::new(1.0, 2.0, 3.0));
+        assert_eq!(p.radii, vec![0.05, 0.1]);
+        assert_eq!(p.clump, Some(vec![-1, 4]));
+        assert_eq!(Packing::read_yade_text(&p.to_yade_text()).unwrap(), p);
+    }
+
+    #[test]
+    fn bad_files_name_the_line() {
+        let cases = [
+            ("0 0 0 1\n0 0 1\n", 2),
+            ("##PERIODIC:: 1 1 1\n0 0 0 x\n", 2),
+            ("0 0 0 -1\n", 1),
+            ("0 0 0 1\n##PERIODIC:: 1 1 1\n", 2),
+            ("##PERIODIC:: 1 0 1\n", 1),
+            ("0 0 0 1 3\n0 0 0 1\n", 2),
+            ("0 0 0 1 a\n", 1),
+        ];
+        for (text, line) in cases {
+            match Packing::read_yade_text(text) {
+                Err(PackingError::Line { line: l, .. }) => assert_eq!(l, line, "{text:?}"),
+                other => panic!("{text:?}: {other:?}"),
+            }
+        }
+        assert_eq!(
+            Packing::read_yade_text("# nothing\n"),
+            Err(PackingError::Empty)
+        );
+    }
+}

@@ -1,0 +1,115 @@
+//! Love–Weber stress tensors (compression positive) and per-chunk pair sums.
+
+use glam::{DMat3, DVec3};
+use serde::{Deserialize, Serialize};
+
+/// Sums over pairs of one kind (contacts or bridges), per chunk or in total.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairSums {
+    /// Σ F_on_j ⊗ l (N·m): divided by the volume, the Love–Weber stress.
+    pub tensor: DMat3,
+    /// Σ k_n n_k² l_k² per axis (N·m): divided by the volume, the stiffness dσ_kk/dε_k.
+    pub stiffness: DVec3,
+    /// Number of pairs counted.
+    pub count: u64,
+    /// Σ |F| over them (N).
+    pub force_sum: f64,
+}
+
+impl Default for PairSums {
+    fn default() -> Self {
+        PairSums {
+            tensor: DMat3::ZERO,
+            stiffness: DVec3::ZERO,
+            count: 0,
+            force_sum: 0.0,
+        }
+    }
+}
+
+impl PairSums {
+    /// Add one pair: force `f` on j, branch vector `l` (i → j), normal stiffness `kn`.
+    #[inline]
+    pub fn add_pair(&mut self, f: DVec3, l: DVec3, kn: f64) {
+        self.tensor += outer(f, l);
+        let nl = l * l;
+        self.stiffness += nl * nl * (kn / l.length_squared());
+        self.count += 1;
+        self.force_sum += f.length();
+    }
+
+    /// Sum of per-chunk sums, in chunk order (deterministic).
+    pub fn total(parts: &[PairSums]) -> PairSums {
+        parts.iter().fold(PairSums::default(), |a, b| PairSums {
+            tensor: a.tensor + b.tensor,
+            stiffness: a.stiffness + b.stiffness,
+            count: a.count + b.count,
+            force_sum: a.force_sum + b.force_sum,
+        })
+    }
+}
+
+/// Outer product a ⊗ b (entry (r, c) = a_r·b_c).
+#[inline]
+pub fn outer(a: DVec3, b: DVec3) -> DMat3 {
+    DMat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+/// Stress tensors of the last step (Pa, compression positive).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct StressReport {
+    /// Contact (skeleton) stress (1/V) Σ F_c ⊗ l.
+    pub contact: DMat3,
+    /// Capillary stress (1/V) Σ F'·|l| n⊗n, positive for attraction.
+    pub capillary: DMat3,
+    /// Net (total) stress: contact − capillary.
+    pub net: DMat3,
+}
+
+impl Default for StressReport {
+    fn default() -> Self {
+        StressReport {
+            contact: DMat3::ZERO,
+            capillary: DMat3::ZERO,
+            net: DMat3::ZERO,
+        }
+    }
+}
+
+impl StressReport {
+    /// Tensors from contact and capillary sums in a cell of volume `v`.
+    pub fn new(contact: &PairSums, capillary: &PairSums, v: f64) -> Self {
+        let c = contact.tensor * (1.0 / v);
+        let cap = capillary.tensor * (1.0 / v);
+        StressReport {
+            contact: c,
+            capillary: cap,
+            net: c - cap,
+        }
+    }
+
+    /// Mean net stress tr(σ)/3 (Pa).
+    pub fn mean_net(&self) -> f64 {
+        trace(&self.net) / 3.0
+    }
+
+    /// Suction stress σ_s = tr(σ^cap)/3 (Pa).
+    pub fn suction_stress(&self) -> f64 {
+        trace(&self.capillary) / 3.0
+    }
+
+    /// Diagonal of the net stress (Pa).
+    pub fn net_diagonal(&self) -> DVec3 {
+        diagonal(&self.net)
+    }
+}
+
+/// Diagonal of a 3×3 matrix.
+pub fn diagonal(m: &DMat3) -> DVec3 {
+    DVec3::new(m.x_axis.x, m.y_axis.y, m.z_axis.z)
+}
+
+/// Trace of a 3×3 matrix.
+pub fn trace(m: &DMat3) -> f64 {
+    m.x_axis.x + m.y_axis.y + m.z_axis.z
+}

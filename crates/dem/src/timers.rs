@@ -1,0 +1,80 @@
+//! Per-stage wall-clock timers of the step pipeline.
+
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+
+/// The named stages of one step, in order.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stage {
+    /// Neighbour-list check and rebuild.
+    Neighbours,
+    /// Branch vectors, normals and distances.
+    Geometry,
+    /// Contact law.
+    Contact,
+    /// Liquid bridges.
+    Capillary,
+    /// Stress tensors and cell servo.
+    Cell,
+    /// Force gather, damping, leapfrog, affine deformation.
+    Integration,
+}
+
+impl Stage {
+    /// All stages in pipeline order.
+    pub const ALL: [Stage; 6] = [
+        Stage::Neighbours,
+        Stage::Geometry,
+        Stage::Contact,
+        Stage::Capillary,
+        Stage::Cell,
+        Stage::Integration,
+    ];
+
+    /// Lower-case name, as in JSON output.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Neighbours => "neighbours",
+            Stage::Geometry => "geometry",
+            Stage::Contact => "contact",
+            Stage::Capillary => "capillary",
+            Stage::Cell => "cell",
+            Stage::Integration => "integration",
+        }
+    }
+}
+
+/// Accumulated time per stage, steps and neighbour-list rebuilds.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Timers {
+    time: [Duration; 6],
+    /// Steps timed.
+    pub steps: u64,
+}
+
+impl Timers {
+    /// Add the time since `since` to `stage` and return now (to chain stages cheaply).
+    #[inline]
+    pub fn lap(&mut self, stage: Stage, since: Instant) -> Instant {
+        let now = Instant::now();
+        self.time[stage as usize] += now - since;
+        now
+    }
+
+    /// Total time of one stage.
+    pub fn get(&self, stage: Stage) -> Duration {
+        self.time[stage as usize]
+    }
+
+    /// Total over all stages.
+    pub fn total(&self) -> Duration {
+        self.time.iter().sum()
+    }
+
+    /// Zero everything.
+    pub fn reset(&mut self) {
+        *self = Timers::default();
+    }
+}
