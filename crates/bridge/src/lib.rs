@@ -2,7 +2,8 @@
 //!
 //! Exact Young–Laplace solution by adaptive Runge–Kutta on the arc-length form
 //! ([`profile`]), the toroidal approximation ([`toroidal`]), the rupture fold and the
-//! stable bridge at a given gap ([`rupture`](mod@rupture)).
+//! stable bridge at a given gap ([`rupture`](mod@rupture)), and interpolation tables
+//! for the DEM ([`table`]).
 //!
 //! Conventions (DESIGN §2): everything is dimensionless and scaled by the LARGER radius
 //! R2: r = R2/R1 ≥ 1, u* = Su·R2/γ, D* = D/R2, V* = V/R2³, F* = F/(2πγR2). δ1 is the
@@ -12,6 +13,7 @@
 pub mod profile;
 pub mod rupture;
 pub mod solver;
+pub mod table;
 pub mod toroidal;
 
 use std::f64::consts::PI;
@@ -19,6 +21,8 @@ use std::fmt;
 use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
+
+pub use table::{Table, TableBridge, TableFormatError, TableSpec};
 
 /// Largest accepted contact angle (exclusive), 80°, in radians.
 pub const MAX_CONTACT_ANGLE: f64 = 80.0 * PI / 180.0;

@@ -19,7 +19,7 @@ use crate::{Bridge, BridgeError};
 
 /// Relative tolerance of the profile integration (drift of the first integral stays
 /// well below 1e-8 with it).
-const RTOL: f64 = 1e-10;
+const RTOL: f64 = 1e-9;
 /// Step budget for one profile; reaching it is a solver failure, never silent.
 const MAX_STEPS: usize = 20_000;
 
@@ -51,18 +51,20 @@ fn delta2_from_force(theta: f64, u_star: f64, force: f64, delta1: f64) -> Result
     )
 }
 
-/// Liquid–gas state along the profile: z, ρ, ψ, solid-of-revolution volume π∫ρ² dz,
-/// nn11 = π∫ρ cos²ψ dℓ, nn33 = 2π∫ρ sin²ψ dℓ.
-type State = [f64; 6];
+/// State along the profile: z, ρ, cos ψ, sin ψ, solid-of-revolution volume π∫ρ² dz,
+/// nn11 = π∫ρ cos²ψ dℓ, nn33 = 2π∫ρ sin²ψ dℓ. Carrying (cos ψ, sin ψ) instead of ψ
+/// (c' = −s ψ', s' = c ψ') keeps transcendental functions out of the right-hand side.
+type State = [f64; 7];
 
-#[inline]
+#[inline(always)]
 fn rhs(y: &State, u_star: f64) -> State {
-    let (s, c) = y[2].sin_cos();
-    let rho = y[1];
+    let (rho, c, s) = (y[1], y[2], y[3]);
+    let k = c / rho + u_star;
     [
         c,
         s,
-        c / rho + u_star,
+        -s * k,
+        c * k,
         PI * rho * rho * c,
         PI * rho * c * c,
         2.0 * PI * rho * s * s,
@@ -70,14 +72,19 @@ fn rhs(y: &State, u_star: f64) -> State {
 }
 
 /// Same system with ψ as the independent variable (dψ/dℓ = cos ψ / ρ + u* > 0).
-#[inline]
+#[inline(always)]
 fn rhs_psi(y: &State, u_star: f64) -> State {
-    let mut d = rhs(y, u_star);
-    let inv = 1.0 / d[2];
-    for v in d.iter_mut() {
-        *v *= inv;
-    }
-    d
+    let (rho, c, s) = (y[1], y[2], y[3]);
+    let inv = 1.0 / (c / rho + u_star);
+    [
+        c * inv,
+        s * inv,
+        -s,
+        c,
+        PI * rho * rho * c * inv,
+        PI * rho * c * c * inv,
+        2.0 * PI * rho * s * s * inv,
+    ]
 }
 
 /// Exact Young–Laplace bridge for radius ratio `r`, contact angle `theta` (rad),
@@ -100,12 +107,13 @@ pub fn young_laplace(r: f64, theta: f64, u_star: f64, delta1: f64) -> Result<Bri
     }
 
     let l = rho0;
-    let tol = 1e-12;
-    let ode = Dp54::<6> {
+    let tol = 1e-10;
+    let ode = Dp54::<7> {
         rtol: RTOL,
         atol: [
             tol * l,
             tol * l,
+            tol,
             tol,
             tol * l * l * l,
             tol * l * l,
@@ -114,11 +122,15 @@ pub fn young_laplace(r: f64, theta: f64, u_star: f64, delta1: f64) -> Result<Bri
     };
     let f = |y: &State| rhs(y, u_star);
     let fpsi = |y: &State| rhs_psi(y, u_star);
-    let first_integral = |y: &State| y[1] * y[2].cos() + 0.5 * u_star * y[1] * y[1];
+    let first_integral = |y: &State| y[1] * y[2] + 0.5 * u_star * y[1] * y[1];
+    let (se, ce) = psi_end.sin_cos();
+    // sin(ψ − ψ_end) for a unit (cos ψ, sin ψ): the event function, increasing.
+    let event = |y: &State| y[3] * ce - y[2] * se;
 
-    let mut y: State = [0.0, rho0, psi0, 0.0, 0.0, 0.0];
+    let (sp0, cp0) = psi0.sin_cos();
+    let mut y: State = [0.0, rho0, cp0, sp0, 0.0, 0.0, 0.0];
     let mut dy = f(&y);
-    let mut h = 0.05 * (psi_end - psi0) / dy[2];
+    let mut h = 0.05 * (psi_end - psi0) / (cp0 / rho0 + u_star);
     let mut drift: f64 = 0.0;
     let mut steps = 0;
     // Arc-length steps until one would cross ψ = ψ_end.
@@ -131,47 +143,46 @@ pub fn young_laplace(r: f64, theta: f64, u_star: f64, delta1: f64) -> Result<Bri
         }
         let st = ode.step(&f, &y, &dy, h);
         if st.err > 1.0 || !st.err.is_finite() {
-            h *= Dp54::<6>::factor(st.err);
+            h *= Dp54::<7>::factor(st.err);
             continue;
         }
-        if st.y[2] >= psi_end {
+        if event(&st.y) >= 0.0 {
             break;
         }
         y = st.y;
         dy = st.dy;
         drift = drift.max((first_integral(&y) - force).abs());
-        h *= Dp54::<6>::factor(st.err);
+        h *= Dp54::<7>::factor(st.err);
     }
     // Event: finish in ψ, landing exactly on ψ = ψ_end.
+    let mut psi = y[3].atan2(y[2]);
     let mut dyp = fpsi(&y);
-    let mut hp = psi_end - y[2];
-    while y[2] < psi_end {
+    let mut hp = psi_end - psi;
+    while psi < psi_end {
         steps += 1;
         if steps > MAX_STEPS {
             return Err(BridgeError::Solver(format!(
                 "event location on the large sphere failed (delta1 = {delta1})"
             )));
         }
-        let last = hp >= psi_end - y[2];
-        let hstep = hp.min(psi_end - y[2]);
+        let last = hp >= psi_end - psi;
+        let hstep = hp.min(psi_end - psi);
         let st = ode.step(&fpsi, &y, &dyp, hstep);
         if st.err > 1.0 || !st.err.is_finite() {
-            hp = hstep * Dp54::<6>::factor(st.err);
+            hp = hstep * Dp54::<7>::factor(st.err);
             continue;
         }
         y = st.y;
-        if last {
-            y[2] = psi_end;
-        }
+        psi = if last { psi_end } else { psi + hstep };
         dyp = st.dy;
-        hp = hstep * Dp54::<6>::factor(st.err);
+        hp = hstep * Dp54::<7>::factor(st.err);
         drift = drift.max((first_integral(&y) - force).abs());
     }
 
     let (s2, c2) = delta2.sin_cos();
     let length = y[0];
     let gap = length - (1.0 - c1) / r - (1.0 - c2);
-    let volume = y[3] - cap_volume(1.0 / r, delta1) - cap_volume(1.0, delta2);
+    let volume = y[4] - cap_volume(1.0 / r, delta1) - cap_volume(1.0, delta2);
     let neck = if psi0 < 0.0 && psi_end > 0.0 {
         neck_from_force(force, u_star)
     } else {
@@ -184,9 +195,9 @@ pub fn young_laplace(r: f64, theta: f64, u_star: f64, delta1: f64) -> Result<Bri
         delta1,
         delta2,
         neck_radius_star: neck,
-        area_star: 2.0 * y[4] + y[5],
-        nn11_star: y[4],
-        nn33_star: y[5],
+        area_star: 2.0 * y[5] + y[6],
+        nn11_star: y[5],
+        nn33_star: y[6],
         drift: drift / force,
     })
 }

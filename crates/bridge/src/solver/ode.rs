@@ -53,19 +53,6 @@ pub struct Dp54<const N: usize> {
     pub atol: [f64; N],
 }
 
-#[inline]
-fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
-    let mut out = *y;
-    for (i, o) in out.iter_mut().enumerate() {
-        let mut acc = 0.0;
-        for (c, k) in terms {
-            acc += c * k[i];
-        }
-        *o += h * acc;
-    }
-    out
-}
-
 impl<const N: usize> Dp54<N> {
     /// One trial step of size `h` from `y` with derivative `dy = f(y)`.
     #[inline]
@@ -77,24 +64,31 @@ impl<const N: usize> Dp54<N> {
         h: f64,
     ) -> Step<N> {
         let k1 = dy;
-        let k2 = f(&axpy(y, h, &[(A21, k1)]));
-        let k3 = f(&axpy(y, h, &[(A31, k1), (A32, &k2)]));
-        let k4 = f(&axpy(y, h, &[(A41, k1), (A42, &k2), (A43, &k3)]));
-        let k5 = f(&axpy(
-            y,
-            h,
-            &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)],
-        ));
-        let k6 = f(&axpy(
-            y,
-            h,
-            &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
-        ));
-        let y_new = axpy(
-            y,
-            h,
-            &[(B1, k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)],
-        );
+        let mut t = [0.0; N];
+        for i in 0..N {
+            t[i] = y[i] + h * A21 * k1[i];
+        }
+        let k2 = f(&t);
+        for i in 0..N {
+            t[i] = y[i] + h * (A31 * k1[i] + A32 * k2[i]);
+        }
+        let k3 = f(&t);
+        for i in 0..N {
+            t[i] = y[i] + h * (A41 * k1[i] + A42 * k2[i] + A43 * k3[i]);
+        }
+        let k4 = f(&t);
+        for i in 0..N {
+            t[i] = y[i] + h * (A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i]);
+        }
+        let k5 = f(&t);
+        for i in 0..N {
+            t[i] = y[i] + h * (A61 * k1[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]);
+        }
+        let k6 = f(&t);
+        let mut y_new = [0.0; N];
+        for i in 0..N {
+            y_new[i] = y[i] + h * (B1 * k1[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i]);
+        }
         let k7 = f(&y_new);
         let mut sum = 0.0;
         for i in 0..N {

@@ -1,0 +1,477 @@
+//! Bridge tables for the DEM: direct solves done once, interpolated in the hot loop.
+//!
+//! Axes (DESIGN §3): log r (`x = ln r`, uniform), log u* with u* = 0 as its own node
+//! (`w = ln(u* + u_c)`, uniform: the first node is exactly u* = 0 and the spacing is
+//! logarithmic for u* ≫ u_c), and the normalised gap ξ = D*/D*_rupt(r, u*) through
+//! `s = √(1 − ξ)`: near rupture δ1(D*) has a square-root singularity, which is smooth
+//! (linear) in s, and every suction gets the same resolution up to its own rupture gap.
+//! Each (r, u*) node stores D*_rupt explicitly (interpolated with 4-point Lagrange
+//! polynomials, so that rupture is sharp and placed to ~1e-7), and its s = 0 layer is
+//! the exact state at rupture. F*, ln V*, δ1, δ2 are interpolated trilinearly from one
+//! flat array; a lookup allocates nothing.
+//!
+//! The table is plain data; [`Table::to_bytes`]/[`Table::from_bytes`] give a small
+//! little-endian format for a disk cache kept by the caller (this crate does no I/O).
+
+use std::fmt;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::rupture::{fold, solve_in_bracket, stable_at_gap};
+use crate::{BridgeError, Model, validate};
+
+/// Parameters and resolution of a bridge table.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TableSpec {
+    /// Bridge model the table is built from.
+    pub model: Model,
+    /// Contact angle θ (rad), in [0, 80°).
+    pub theta: f64,
+    /// Largest radius ratio r = R2/R1 covered (≥ 1).
+    pub r_max: f64,
+    /// Largest dimensionless suction u* covered (≥ 0).
+    pub u_star_max: f64,
+    /// Nodes along ln r (1 when `r_max == 1`).
+    pub n_r: usize,
+    /// Nodes along w = ln(u* + `u_star_corner`), the first being u* = 0.
+    pub n_u: usize,
+    /// Nodes along s = √(1 − ξ), from rupture (s = 0) to contact (s = 1).
+    pub n_s: usize,
+    /// u_c of the suction axis: below it the nodes thin out towards u* = 0.
+    pub u_star_corner: f64,
+}
+
+impl TableSpec {
+    /// A table for r ∈ [1, `r_max`] and u* ∈ [0, `u_star_max`] at the default resolution
+    /// (8 nodes per unit of ln r and of ln u*, 41 in s): F* and V* within 0.2 % of direct
+    /// solves (tests/table.rs states the measured errors).
+    pub fn new(model: Model, theta: f64, r_max: f64, u_star_max: f64) -> TableSpec {
+        const U_CORNER: f64 = 0.05;
+        let n_r = if r_max > 1.0 {
+            ((r_max.ln() * 8.0).ceil() as usize + 1).max(2)
+        } else {
+            1
+        };
+        let span_u = ((u_star_max + U_CORNER) / U_CORNER).ln();
+        let n_u = ((span_u * 8.0).ceil() as usize + 1).max(2);
+        TableSpec {
+            model,
+            theta,
+            r_max,
+            u_star_max,
+            n_r,
+            n_u,
+            n_s: 41,
+            u_star_corner: U_CORNER,
+        }
+    }
+
+    /// Checks the physical range and the resolution.
+    pub fn validate(&self) -> Result<(), BridgeError> {
+        validate(self.r_max, self.theta, self.u_star_max)?;
+        let ok = self.n_u >= 2
+            && self.n_s >= 2
+            && self.n_r >= 1
+            && (self.n_r >= 2 || self.r_max == 1.0)
+            && self.u_star_corner.is_finite()
+            && self.u_star_corner > 0.0;
+        if !ok {
+            return Err(BridgeError::Solver(format!(
+                "table resolution {}×{}×{} (r×u*×s) with u_c = {} is invalid: expected n_r >= 2 (1 only when r_max = 1), n_u >= 2, n_s >= 2, u_c > 0",
+                self.n_r, self.n_u, self.n_s, self.u_star_corner
+            )));
+        }
+        Ok(())
+    }
+
+    /// A string that identifies the table's content (model, parameters bit-exactly,
+    /// resolution, format and solver versions): the name of its cache file.
+    pub fn cache_key(&self) -> String {
+        format!(
+            "bridge-v{FORMAT_VERSION}s{SOLVER_VERSION}-{}-theta{:016x}-rmax{:016x}-umax{:016x}-uc{:016x}-{}x{}x{}",
+            self.model.name(),
+            self.theta.to_bits(),
+            self.r_max.to_bits(),
+            self.u_star_max.to_bits(),
+            self.u_star_corner.to_bits(),
+            self.n_r,
+            self.n_u,
+            self.n_s
+        )
+    }
+
+    fn h_r(&self) -> f64 {
+        if self.n_r > 1 {
+            self.r_max.ln() / (self.n_r - 1) as f64
+        } else {
+            1.0
+        }
+    }
+
+    fn w0(&self) -> f64 {
+        self.u_star_corner.ln()
+    }
+
+    fn h_u(&self) -> f64 {
+        (((self.u_star_max + self.u_star_corner) / self.u_star_corner).ln() / (self.n_u - 1) as f64)
+            .max(f64::MIN_POSITIVE)
+    }
+
+    fn node_r(&self, i: usize) -> f64 {
+        if i == self.n_r - 1 {
+            self.r_max
+        } else {
+            (i as f64 * self.h_r()).exp()
+        }
+    }
+
+    fn node_u(&self, i: usize) -> f64 {
+        match i {
+            0 => 0.0,
+            _ if i == self.n_u - 1 => self.u_star_max,
+            _ => ((self.w0() + i as f64 * self.h_u()).exp() - self.u_star_corner).max(0.0),
+        }
+    }
+}
+
+impl Default for TableSpec {
+    /// Young–Laplace, θ = 0, r ≤ 10 (Yade's largest ratio), u* ≤ 1000.
+    fn default() -> Self {
+        TableSpec::new(Model::YoungLaplace, 0.0, 10.0, 1000.0)
+    }
+}
+
+/// Version of the byte format of [`Table::to_bytes`].
+pub const FORMAT_VERSION: u32 = 1;
+/// Bumped whenever the solver's numbers change, so stale caches are not reused.
+pub const SOLVER_VERSION: u32 = 1;
+const MAGIC: &[u8; 8] = b"SSCCBTAB";
+/// Values stored per (r, u*, s) node: F*, ln V*, δ1, δ2.
+const NV: usize = 4;
+
+/// An interpolated bridge from a [`Table`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TableBridge {
+    /// F* = F/(2πγR2).
+    pub force_star: f64,
+    /// V* = V/R2³.
+    pub volume_star: f64,
+    /// Filling angle on the small sphere (rad).
+    pub delta1: f64,
+    /// Filling angle on the large sphere (rad).
+    pub delta2: f64,
+}
+
+/// A bridge table (see the module docs); `Send + Sync`, cheap to share.
+#[derive(Clone, PartialEq)]
+pub struct Table {
+    spec: TableSpec,
+    /// D*_rupt at (r, u*) nodes, index `ir * n_u + iu`.
+    rupture: Vec<f64>,
+    /// `NV` values per node, index `((ir * n_u + iu) * n_s + is) * NV`.
+    values: Vec<f64>,
+}
+
+impl fmt::Debug for Table {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("Table")
+            .field("spec", &self.spec)
+            .field("nodes", &(self.values.len() / NV))
+            .finish()
+    }
+}
+
+/// Why bytes could not be read back as a table.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TableFormatError {
+    /// Not a table file, or another format version.
+    #[error("not a bridge table of format version {FORMAT_VERSION}")]
+    BadHeader,
+    /// Too short, wrong sizes, or a checksum mismatch.
+    #[error("bridge table data is truncated or corrupt")]
+    Corrupt,
+}
+
+/// Index and weights of linear interpolation on `n` uniform nodes at coordinate `x`.
+#[inline(always)]
+fn linear(x: f64, n: usize) -> (usize, usize, f64) {
+    if n < 2 {
+        return (0, 0, 0.0);
+    }
+    let x = x.clamp(0.0, (n - 1) as f64);
+    let i = (x as usize).min(n - 2);
+    (i, i + 1, x - i as f64)
+}
+
+/// First index and weights of 4-point Lagrange interpolation on `n` uniform nodes
+/// (linear for 2–3 nodes, constant for 1).
+#[inline(always)]
+fn lagrange4(x: f64, n: usize) -> (usize, [f64; 4]) {
+    if n >= 4 {
+        let x = x.clamp(0.0, (n - 1) as f64);
+        let i0 = ((x as usize).saturating_sub(1)).min(n - 4);
+        let t = x - i0 as f64;
+        let (a, b, c, d) = (t, t - 1.0, t - 2.0, t - 3.0);
+        (
+            i0,
+            [
+                -b * c * d / 6.0,
+                a * c * d / 2.0,
+                -a * b * d / 2.0,
+                a * b * c / 6.0,
+            ],
+        )
+    } else if n >= 2 {
+        let (i, _, t) = linear(x, n);
+        (i, [1.0 - t, t, 0.0, 0.0])
+    } else {
+        (0, [1.0, 0.0, 0.0, 0.0])
+    }
+}
+
+impl Table {
+    /// Solves every node (in parallel with rayon). Each (r, u*) node finds its rupture
+    /// fold and contact bridge, then the bridges at ξ = 1 − s² between them.
+    pub fn build(spec: &TableSpec) -> Result<Table, BridgeError> {
+        spec.validate()?;
+        let spec = *spec;
+        let nodes: Vec<(f64, Vec<f64>)> = (0..spec.n_r * spec.n_u)
+            .into_par_iter()
+            .map(|k| build_node(&spec, spec.node_r(k / spec.n_u), spec.node_u(k % spec.n_u)))
+            .collect::<Result<_, _>>()?;
+        let mut rupture = Vec::with_capacity(nodes.len());
+        let mut values = Vec::with_capacity(nodes.len() * spec.n_s * NV);
+        for (d, v) in nodes {
+            rupture.push(d);
+            values.extend_from_slice(&v);
+        }
+        Ok(Table {
+            spec,
+            rupture,
+            values,
+        })
+    }
+
+    /// The parameters the table was built with.
+    pub fn spec(&self) -> &TableSpec {
+        &self.spec
+    }
+
+    #[inline(always)]
+    fn coords(&self, r: f64, u_star: f64) -> (f64, f64) {
+        let s = &self.spec;
+        let x = if s.n_r > 1 {
+            r.clamp(1.0, s.r_max).ln() / s.h_r()
+        } else {
+            0.0
+        };
+        let w = ((u_star.clamp(0.0, s.u_star_max) + s.u_star_corner).ln() - s.w0()) / s.h_u();
+        (x, w)
+    }
+
+    #[inline(always)]
+    fn rupture_at(&self, x: f64, w: f64) -> f64 {
+        let (n_r, n_u) = (self.spec.n_r, self.spec.n_u);
+        let (ir, wr) = lagrange4(x, n_r);
+        let (iu, wu) = lagrange4(w, n_u);
+        let mut d = 0.0;
+        for (a, &cr) in wr.iter().enumerate().take(n_r.min(4)) {
+            let row = &self.rupture[(ir + a) * n_u + iu..];
+            let mut acc = 0.0;
+            for (b, &cu) in wu.iter().enumerate().take(n_u.min(4)) {
+                acc += cu * row[b];
+            }
+            d += cr * acc;
+        }
+        d
+    }
+
+    /// D*_rupt(r, u*), r clamped to [1, r_max] and u* to [0, u*_max].
+    pub fn rupture_gap_star(&self, r: f64, u_star: f64) -> f64 {
+        let (x, w) = self.coords(r, u_star);
+        self.rupture_at(x, w)
+    }
+
+    /// The stable bridge at gap `gap_star`, or `None` beyond the rupture gap.
+    ///
+    /// `gap_star < 0` is evaluated at 0 and NaN gives `None`; r is clamped to
+    /// [1, r_max] and u* to [0, u*_max]. No allocation.
+    #[inline]
+    pub fn lookup(&self, r: f64, u_star: f64, gap_star: f64) -> Option<TableBridge> {
+        let (x, w) = self.coords(r, u_star);
+        let d_rupt = self.rupture_at(x, w);
+        let d = gap_star.max(0.0);
+        if d > d_rupt || gap_star.is_nan() {
+            return None;
+        }
+        let spec = &self.spec;
+        let s = (1.0 - d / d_rupt).max(0.0).sqrt();
+        let (r0, r1, tr) = linear(x, spec.n_r);
+        let (u0, u1, tu) = linear(w, spec.n_u);
+        let (s0, s1, ts) = linear(s * (spec.n_s - 1) as f64, spec.n_s);
+        let mut out = [0.0; NV];
+        for (ir, cr) in [(r0, 1.0 - tr), (r1, tr)] {
+            for (iu, cu) in [(u0, 1.0 - tu), (u1, tu)] {
+                let base = (ir * spec.n_u + iu) * spec.n_s;
+                let c = cr * cu;
+                let a = &self.values[(base + s0) * NV..(base + s0) * NV + NV];
+                let b = &self.values[(base + s1) * NV..(base + s1) * NV + NV];
+                for k in 0..NV {
+                    out[k] += c * ((1.0 - ts) * a[k] + ts * b[k]);
+                }
+            }
+        }
+        Some(TableBridge {
+            force_star: out[0],
+            volume_star: out[1].exp(),
+            delta1: out[2],
+            delta2: out[3],
+        })
+    }
+
+    /// The state at rupture, `lookup` at D*_rupt(r, u*).
+    pub fn rupture_state(&self, r: f64, u_star: f64) -> TableBridge {
+        let d = self.rupture_gap_star(r, u_star);
+        self.lookup(r, u_star, d)
+            .expect("the rupture gap itself always has a bridge")
+    }
+
+    /// Serialises the table: magic `SSCCBTAB`, format version, spec, D*_rupt array,
+    /// values, FNV-1a checksum; all little-endian.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let s = &self.spec;
+        let mut out = Vec::with_capacity(80 + 8 * (self.rupture.len() + self.values.len()));
+        out.extend_from_slice(MAGIC);
+        out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+        out.extend_from_slice(&SOLVER_VERSION.to_le_bytes());
+        let model: u32 = match s.model {
+            Model::YoungLaplace => 0,
+            Model::Toroidal => 1,
+        };
+        out.extend_from_slice(&model.to_le_bytes());
+        for n in [s.n_r, s.n_u, s.n_s] {
+            out.extend_from_slice(&(n as u32).to_le_bytes());
+        }
+        for v in [s.theta, s.r_max, s.u_star_max, s.u_star_corner]
+            .iter()
+            .chain(&self.rupture)
+            .chain(&self.values)
+        {
+            out.extend_from_slice(&v.to_le_bytes());
+        }
+        let sum = fnv1a(&out);
+        out.extend_from_slice(&sum.to_le_bytes());
+        out
+    }
+
+    /// Reads bytes written by [`Table::to_bytes`] (same format and solver version).
+    pub fn from_bytes(bytes: &[u8]) -> Result<Table, TableFormatError> {
+        let mut rd = Reader { bytes, pos: 0 };
+        if rd.take(8)? != MAGIC || rd.u32()? != FORMAT_VERSION || rd.u32()? != SOLVER_VERSION {
+            return Err(TableFormatError::BadHeader);
+        }
+        if bytes.len() < 8 {
+            return Err(TableFormatError::Corrupt);
+        }
+        let (body, tail) = bytes.split_at(bytes.len() - 8);
+        if fnv1a(body).to_le_bytes() != tail {
+            return Err(TableFormatError::Corrupt);
+        }
+        let model = match rd.u32()? {
+            0 => Model::YoungLaplace,
+            1 => Model::Toroidal,
+            _ => return Err(TableFormatError::Corrupt),
+        };
+        let (n_r, n_u, n_s) = (rd.u32()? as usize, rd.u32()? as usize, rd.u32()? as usize);
+        let spec = TableSpec {
+            model,
+            theta: rd.f64()?,
+            r_max: rd.f64()?,
+            u_star_max: rd.f64()?,
+            n_r,
+            n_u,
+            n_s,
+            u_star_corner: rd.f64()?,
+        };
+        spec.validate().map_err(|_| TableFormatError::Corrupt)?;
+        let n_ru = n_r.checked_mul(n_u).ok_or(TableFormatError::Corrupt)?;
+        let n_val = n_ru
+            .checked_mul(n_s)
+            .and_then(|n| n.checked_mul(NV))
+            .ok_or(TableFormatError::Corrupt)?;
+        if body.len() != rd.pos + 8 * (n_ru + n_val) {
+            return Err(TableFormatError::Corrupt);
+        }
+        let rupture = (0..n_ru).map(|_| rd.f64()).collect::<Result<_, _>>()?;
+        let values = (0..n_val).map(|_| rd.f64()).collect::<Result<_, _>>()?;
+        Ok(Table {
+            spec,
+            rupture,
+            values,
+        })
+    }
+}
+
+/// Solves one (r, u*) node: D*_rupt and `n_s` × [F*, ln V*, δ1, δ2] from s = 0 to 1.
+fn build_node(spec: &TableSpec, r: f64, u: f64) -> Result<(f64, Vec<f64>), BridgeError> {
+    let (model, theta) = (spec.model, spec.theta);
+    let profile = |d: f64| model.at_filling_angle(r, theta, u, d);
+    let rupt = fold(&profile, u)?;
+    let contact = stable_at_gap(&profile, &rupt, 0.0)?
+        .ok_or_else(|| BridgeError::Solver("no bridge at contact".into()))?;
+    let d_rupt = rupt.gap_star;
+    let mut out = Vec::with_capacity(spec.n_s * NV);
+    let mut prev = (rupt.delta1, rupt.gap_star);
+    for is in 0..spec.n_s {
+        let s = is as f64 / (spec.n_s - 1) as f64;
+        let b = if is == 0 {
+            rupt
+        } else if is == spec.n_s - 1 {
+            contact
+        } else {
+            let gap = (1.0 - s * s) * d_rupt;
+            solve_in_bracket(&profile, prev, (contact.delta1, contact.gap_star), gap)?
+        };
+        prev = (b.delta1, b.gap_star);
+        out.extend_from_slice(&[b.force_star, b.volume_star.ln(), b.delta1, b.delta2]);
+    }
+    Ok((d_rupt, out))
+}
+
+/// 64-bit FNV-1a hash, the table file's checksum.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+struct Reader<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+}
+
+impl Reader<'_> {
+    fn take(&mut self, n: usize) -> Result<&[u8], TableFormatError> {
+        let end = self.pos.checked_add(n).ok_or(TableFormatError::Corrupt)?;
+        let out = self
+            .bytes
+            .get(self.pos..end)
+            .ok_or(TableFormatError::Corrupt)?;
+        self.pos = end;
+        Ok(out)
+    }
+    fn u32(&mut self) -> Result<u32, TableFormatError> {
+        Ok(u32::from_le_bytes(
+            self.take(4)?.try_into().expect("4 bytes"),
+        ))
+    }
+    fn f64(&mut self) -> Result<f64, TableFormatError> {
+        Ok(f64::from_le_bytes(
+            self.take(8)?.try_into().expect("8 bytes"),
+        ))
+    }
+}

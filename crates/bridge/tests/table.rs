@@ -1,0 +1,154 @@
+//! Bridge tables against direct solves: ≥ 10,000 random queries inside the table domain,
+//! F* and V* within 0.5 %; sharp rupture; byte round trip.
+
+use std::sync::OnceLock;
+
+use bridge::{Model, Table, TableFormatError, TableSpec, bridge_at_gap, rupture};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const THETA_DEG: f64 = 10.0;
+
+fn spec() -> TableSpec {
+    TableSpec::new(Model::YoungLaplace, THETA_DEG.to_radians(), 3.0, 300.0)
+}
+
+/// Built once per test binary (about a second in release on 2 cores).
+fn table() -> &'static Table {
+    static T: OnceLock<Table> = OnceLock::new();
+    T.get_or_init(|| Table::build(&spec()).expect("table"))
+}
+
+fn median(v: &mut [f64]) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+#[test]
+fn random_queries_match_direct_solves() {
+    let t = table();
+    let s = *t.spec();
+    let mut rng = ChaCha8Rng::seed_from_u64(2026);
+    let n = 10_000;
+    let (mut ef, mut ev, mut ed) = (Vec::with_capacity(n), Vec::with_capacity(n), 0.0f64);
+    for i in 0..n {
+        // log-uniform r, u* = 0 for 5 % of the queries, else log-uniform in [1e-3, u*_max].
+        let r = (rng.random::<f64>() * s.r_max.ln()).exp();
+        let u = if i % 20 == 0 {
+            0.0
+        } else {
+            1e-3 * (rng.random::<f64>() * (s.u_star_max / 1e-3).ln()).exp()
+        };
+        let rupt = rupture(s.model, r, s.theta, u).unwrap();
+        ed = ed.max((t.rupture_gap_star(r, u) / rupt.gap_star - 1.0).abs());
+        // Gaps uniform in [0, D*_rupt); the last 1e-6 of the range is left to the
+        // rupture-placement check (the table's D*_rupt is good to ~1e-6).
+        let gap = rng.random::<f64>() * rupt.gap_star * (1.0 - 1e-6);
+        let exact = bridge_at_gap(s.model, r, s.theta, u, gap)
+            .unwrap()
+            .expect("below rupture");
+        let tb = t
+            .lookup(r, u, gap)
+            .unwrap_or_else(|| panic!("no table bridge at r={r} u*={u} D*={gap}"));
+        ef.push((tb.force_star / exact.force_star - 1.0).abs());
+        ev.push((tb.volume_star / exact.volume_star - 1.0).abs());
+    }
+    let (fmax, vmax) = (
+        ef.iter().cloned().fold(0.0, f64::max),
+        ev.iter().cloned().fold(0.0, f64::max),
+    );
+    let (fmed, vmed) = (median(&mut ef), median(&mut ev));
+    println!(
+        "{n} queries, table {}×{}×{}: F* max {fmax:.2e} median {fmed:.2e}; V* max {vmax:.2e} median {vmed:.2e}; D*_rupt max {ed:.1e}",
+        s.n_r, s.n_u, s.n_s
+    );
+    assert!(fmax <= 5e-3 && vmax <= 5e-3);
+    assert!(ed <= 1e-5);
+}
+
+#[test]
+fn rupture_is_sharp_and_overlap_is_contact() {
+    let t = table();
+    let s = *t.spec();
+    for &(r, u) in &[(1.0, 0.0), (1.7, 0.3), (3.0, 300.0), (2.2, 17.0)] {
+        let d = t.rupture_gap_star(r, u);
+        assert!(t.lookup(r, u, d * (1.0 + 1e-12)).is_none());
+        let at = t.lookup(r, u, d).expect("bridge at the rupture gap");
+        assert_eq!(at, t.rupture_state(r, u));
+        let exact = rupture(s.model, r, s.theta, u).unwrap();
+        assert!((at.force_star / exact.force_star - 1.0).abs() < 5e-3);
+        assert!((at.volume_star / exact.volume_star - 1.0).abs() < 5e-3);
+        assert!((at.delta1 - exact.delta1).abs() < 0.05f64.to_radians());
+        // Overlap is evaluated at contact.
+        assert_eq!(t.lookup(r, u, -0.01), t.lookup(r, u, 0.0));
+    }
+}
+
+#[test]
+fn nodes_reproduce_direct_solves() {
+    // At a node (r = 1, u* = 0 and u* = u*_max) the table holds the solved values.
+    let t = table();
+    let s = *t.spec();
+    for &u in &[0.0, s.u_star_max] {
+        let exact = bridge_at_gap(s.model, 1.0, s.theta, u, 0.0)
+            .unwrap()
+            .unwrap();
+        let tb = t.lookup(1.0, u, 0.0).unwrap();
+        assert!((tb.force_star / exact.force_star - 1.0).abs() < 1e-12);
+        assert!((tb.volume_star / exact.volume_star - 1.0).abs() < 1e-12);
+        assert!((tb.delta1 - exact.delta1).abs() < 1e-12);
+        assert!((tb.delta2 - exact.delta2).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn bytes_round_trip_and_corruption_is_detected() {
+    let t = table();
+    let bytes = t.to_bytes();
+    let back = Table::from_bytes(&bytes).expect("round trip");
+    assert_eq!(&back, t);
+    assert_eq!(back.lookup(1.3, 2.0, 0.05), t.lookup(1.3, 2.0, 0.05));
+    let mut bad = bytes.clone();
+    bad[100] ^= 1;
+    assert_eq!(Table::from_bytes(&bad), Err(TableFormatError::Corrupt));
+    assert_eq!(
+        Table::from_bytes(&bytes[..bytes.len() - 3]),
+        Err(TableFormatError::Corrupt)
+    );
+    assert_eq!(
+        Table::from_bytes(b"not a table at all"),
+        Err(TableFormatError::BadHeader)
+    );
+}
+
+#[test]
+fn cache_key_tracks_every_parameter() {
+    let a = spec();
+    let mut keys = vec![a.cache_key()];
+    let mut b = a;
+    b.theta += 1e-12;
+    keys.push(b.cache_key());
+    let mut c = a;
+    c.n_s += 1;
+    keys.push(c.cache_key());
+    let mut d = a;
+    d.model = Model::Toroidal;
+    keys.push(d.cache_key());
+    let mut e = a;
+    e.u_star_max = 301.0;
+    keys.push(e.cache_key());
+    keys.sort();
+    keys.dedup();
+    assert_eq!(keys.len(), 5);
+    assert!(
+        a.cache_key()
+            .chars()
+            .all(|ch| ch.is_ascii_alphanumeric() || ch == '-')
+    );
+}
+
+#[test]
+fn table_is_send_and_sync() {
+    fn check<T: Send + Sync>() {}
+    check::<Table>();
+}
