@@ -183,6 +183,17 @@ fn fit_and_report<C: Report>(args: &Args, template: C) -> Result<()> {
         names.push(w);
     }
     let cols = table.numeric(&names)?;
+    if cols.lines.is_empty() {
+        return Err(input_error!(
+            "{}: no data rows{}",
+            args.data.display(),
+            if args.filter.is_empty() {
+                String::new()
+            } else {
+                format!(" left after --filter {}", args.filter.join(" --filter "))
+            }
+        ));
+    }
     let (x, y) = (&cols.values[0], &cols.values[1]);
     let w = args.weights.as_ref().map(|_| cols.values[2].as_slice());
     let result = fit(&template, x, y, w).map_err(|e| match e {
@@ -202,9 +213,6 @@ fn fit_and_report<C: Report>(args: &Args, template: C) -> Result<()> {
             std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         }
         plot(path, args, &y_col, x, y, &result)?;
-        if !args.json {
-            println!("plot: {} and .svg", path.with_extension("png").display());
-        }
     }
     if args.json {
         println!(
@@ -213,6 +221,9 @@ fn fit_and_report<C: Report>(args: &Args, template: C) -> Result<()> {
         );
     } else {
         print_text(args, &y_col, &result);
+        if let Some(path) = &args.plot {
+            println!("plot: {} and .svg", path.with_extension("png").display());
+        }
     }
     Ok(())
 }
