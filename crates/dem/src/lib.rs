@@ -11,6 +11,7 @@
 //! sphere over a CSR adjacency list, with fixed-size chunks reduced in order, so a run
 //! is bit-for-bit reproducible for a given input, whatever the number of threads.
 
+pub mod capillary;
 pub mod cell;
 pub mod contact;
 pub mod damping;

@@ -7,7 +7,7 @@
 //! is drawn from the mass CDF and accepted with probability (d_min/d)³, which turns
 //! the mass distribution into a number distribution.
 
-use rand::{Rng, RngExt};
+use rand::{Rng, RngExt, SeedableRng};
 use serde::Serialize;
 use thiserror::Error;
 
@@ -263,6 +263,11 @@ impl Psd {
                 CdfTable::from_cdf(lo, hi, |d| self.passing_by_mass(d))
             }
         }
+    }
+
+    /// Draw `n` diameters (m) from a ChaCha8 generator seeded with `seed`.
+    pub fn sample_seeded(&self, n: usize, seed: u64) -> Result<Vec<f64>, PsdError> {
+        self.sample(n, &mut rand_chacha::ChaCha8Rng::seed_from_u64(seed))
     }
 
     /// Draw `n` diameters (m).
