@@ -3,7 +3,7 @@
 //! Exact Young–Laplace solution by adaptive Runge–Kutta on the arc-length form
 //! ([`profile`]), the toroidal approximation ([`toroidal`]), the rupture fold and the
 //! stable bridge at a given gap ([`rupture`](mod@rupture)), and interpolation tables
-//! for the DEM ([`table`]).
+//! for the DEM ([`table`]); rows of Yade's capillary files ([`yade`]).
 //!
 //! Conventions (DESIGN §2): everything is dimensionless and scaled by the LARGER radius
 //! R2: r = R2/R1 ≥ 1, u* = Su·R2/γ, D* = D/R2, V* = V/R2³, F* = F/(2πγR2). δ1 is the
@@ -15,6 +15,7 @@ pub mod rupture;
 pub mod solver;
 pub mod table;
 pub mod toroidal;
+pub mod yade;
 
 use std::f64::consts::PI;
 use std::fmt;
