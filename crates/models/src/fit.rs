@@ -5,10 +5,10 @@
 //!
 //! - Objective: Σ w_i (y_i − f(x_i; p))², weights w_i ≥ 0 (relative weights; 1 when
 //!   none are given).
-//! - Bounds by reparametrisation: a parameter with [`Bound::Above`]`(lo)` is written
-//!   p = lo + e^q and the minimiser works on the unbounded q, so it can approach its
-//!   bound but never cross it. A parameter driven to its bound by the data therefore
-//!   ends with a tiny value and a huge relative standard error, which is reported.
+//! - Bounds by reparametrisation ([`Bound`]): p = lo + e^q above a lower bound,
+//!   p = lo + (hi − lo)/(1 + e^−q) between two, and the minimiser works on the
+//!   unbounded q, so a parameter can approach its bound but never cross it. A parameter
+//!   the data drive onto its bound is reported, as is a huge relative standard error.
 //! - Starting values: each model proposes candidates ([`Curve::initial_guesses`]: a
 //!   linearisation for the hyperbola, log-spaced grids for the others); the best few by
 //!   objective are each refined by Levenberg–Marquardt and the lowest minimum is kept.
@@ -17,8 +17,8 @@
 //!   confidence half-widths t₀.₉₇₅(N − k)·s.e. (Student's t).
 //! - Diagnostics, returned as `warnings` naming the parameter: a parameter the model does
 //!   not depend on at these data points, a singular (or numerically singular, scaled
-//!   condition number above 10¹²) JᵀWJ, a relative standard error above 100 %, and a
-//!   minimiser that stopped without reporting convergence.
+//!   condition number above 10¹²) JᵀWJ, a parameter on its bound, a relative standard
+//!   error above 100 %, and a minimiser that stopped without reporting convergence.
 //! - R² = 1 − Σw(y − f)² / Σw(y − ȳ_w)² (weighted mean ȳ_w); RMSE = √(Σ(y − f)²/N),
 //!   unweighted, in the units of y.
 
@@ -26,35 +26,52 @@ use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use nalgebra::{DMatrix, DVector, Dyn, Owned, SymmetricEigen};
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
-/// Lower bound of a fitted parameter, enforced by reparametrisation p = lo + e^q.
+/// Bounds of a fitted parameter, enforced by reparametrisation on an unbounded q.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Bound {
-    /// p > 0.
+    /// p > 0: p = e^q.
     Positive,
-    /// p > the given value (e.g. van Genuchten's n > 1).
+    /// p > lo (e.g. van Genuchten's n > 1): p = lo + e^q.
     Above(f64),
+    /// lo < p < hi (e.g. a residual saturation in (0, 1)): p = lo + (hi − lo)/(1 + e^−q).
+    Between(f64, f64),
 }
 
 impl Bound {
-    fn lower(self) -> f64 {
-        match self {
-            Bound::Positive => 0.0,
-            Bound::Above(lo) => lo,
-        }
-    }
-
-    /// Unbounded coordinate q of a physical value p (a value at or below the bound is
+    /// Unbounded coordinate q of a physical value p (a value on or outside a bound is
     /// moved just inside it).
     fn to_free(self, p: f64) -> f64 {
-        let lo = self.lower();
-        let floor = 1e-12 * lo.abs().max(1e-6);
-        (p - lo).max(floor).ln()
+        match self {
+            Bound::Positive => Bound::Above(0.0).to_free(p),
+            Bound::Above(lo) => (p - lo).max(1e-12 * lo.abs().max(1e-6)).ln(),
+            Bound::Between(lo, hi) => {
+                let s = ((p - lo) / (hi - lo)).clamp(1e-12, 1.0 - 1e-12);
+                (s / (1.0 - s)).ln()
+            }
+        }
     }
 
     /// Physical value p and its derivative dp/dq at the unbounded coordinate q.
     fn to_physical(self, q: f64) -> (f64, f64) {
-        let e = q.clamp(-300.0, 300.0).exp();
-        (self.lower() + e, e)
+        let q = q.clamp(-300.0, 300.0);
+        match self {
+            Bound::Positive => Bound::Above(0.0).to_physical(q),
+            Bound::Above(lo) => (lo + q.exp(), q.exp()),
+            Bound::Between(lo, hi) => {
+                let s = 1.0 / (1.0 + (-q).exp());
+                (lo + (hi - lo) * s, (hi - lo) * s * (1.0 - s))
+            }
+        }
+    }
+
+    /// The bound a fitted value has run onto (within 1e-12 relative), if any.
+    fn reached(self, p: f64) -> Option<f64> {
+        let near = |b: f64| (p - b).abs() < 1e-12 * b.abs().max(1.0);
+        match self {
+            Bound::Positive => near(0.0).then_some(0.0),
+            Bound::Above(lo) => near(lo).then_some(lo),
+            Bound::Between(lo, hi) => [lo, hi].into_iter().find(|&b| near(b)),
+        }
     }
 }
 
@@ -379,11 +396,10 @@ fn summarise<C: Curve>(
                 let se = (s2 * inv[(j, j)]).sqrt() / scale[j];
                 std_errors[j] = Some(se);
                 let rel = (se / values[j]).abs();
-                let lo = bounds[j].lower();
-                if values[j] - lo < 1e-12 * lo.abs().max(1.0) {
+                if let Some(b) = bounds[j].reached(values[j]) {
                     warnings.push(format!(
-                        "parameter {} ran to its bound ({} > {lo}, fitted {:.3e}): the data do not support a value for it, or the model does not describe them",
-                        names[j], names[j], values[j]
+                        "parameter {} ran to its bound {b} (fitted {:.3e}): the data do not support a value for it, or the model does not describe them",
+                        names[j], values[j]
                     ));
                 } else if rel > 1.0 {
                     warnings.push(format!(

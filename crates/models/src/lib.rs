@@ -33,7 +33,7 @@ pub use fit::{Bound, Curve, FitError, FitResult, fit};
 pub use soils::{SOILS, SoilSet, find_soil};
 pub use sscc::{Hyperbolic, KhaliliKhabbaz, Lu2010};
 pub use strength::MohrCoulomb;
-pub use swcc::{FredlundXing, VanGenuchten};
+pub use swcc::{FredlundXing, VanGenuchten, VanGenuchtenResidual};
 
 /// A suction stress characteristic curve: suction stress as a function of suction.
 ///

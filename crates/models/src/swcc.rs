@@ -7,8 +7,9 @@ use serde::{Deserialize, Serialize};
 
 /// Van Genuchten (1980): S_r = S_res + (1 − S_res)·[1 + (α·Su)^n]^(−m), m = 1 − 1/n.
 ///
-/// The residual saturation S_res is a fixed setting (0 by default), not fitted; with
-/// volumetric water contents θ = θ_s·S_r, S_res = θ_r/θ_s.
+/// As a [`Curve`] the residual saturation S_res is a fixed setting (0 by default);
+/// [`VanGenuchtenResidual`] fits it too. With volumetric water contents θ = θ_s·S_r,
+/// S_res = θ_r/θ_s.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct VanGenuchten {
     /// α in 1/kPa, > 0.
@@ -80,6 +81,50 @@ impl Curve for VanGenuchten {
         alpha_n_grid(x)
             .into_iter()
             .map(|(a, n)| self.with_parameters(&[a, n]))
+            .collect()
+    }
+}
+
+/// Van Genuchten with the residual saturation fitted too: free parameters α, n and
+/// S_res ∈ (0, 1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct VanGenuchtenResidual(pub VanGenuchten);
+
+impl SwccModel for VanGenuchtenResidual {
+    fn saturation(&self, su_kpa: f64) -> f64 {
+        self.0.saturation(su_kpa)
+    }
+}
+
+impl Curve for VanGenuchtenResidual {
+    fn parameter_names(&self) -> &'static [&'static str] {
+        &["alpha_per_kpa", "n", "s_res"]
+    }
+    fn bounds(&self) -> &'static [Bound] {
+        &[Bound::Positive, Bound::Above(1.0), Bound::Between(0.0, 1.0)]
+    }
+    fn parameters(&self) -> Vec<f64> {
+        vec![self.0.alpha_per_kpa, self.0.n, self.0.s_res]
+    }
+    fn with_parameters(&self, p: &[f64]) -> Self {
+        VanGenuchtenResidual(VanGenuchten::new(p[0], p[1]).with_residual(p[2]))
+    }
+    fn value(&self, su: f64) -> f64 {
+        self.0.saturation(su)
+    }
+    /// ∂S_r/∂S_res = 1 − S_e; the others as for [`VanGenuchten`].
+    fn gradient(&self, su: f64) -> Vec<f64> {
+        let mut g = self.0.gradient(su);
+        g.push(1.0 - self.0.effective_saturation(su));
+        g
+    }
+    /// The α × n grid, each with S_res = 0.001 and half the smallest S_r of the data.
+    fn initial_guesses(&self, x: &[f64], y: &[f64], w: &[f64]) -> Vec<Self> {
+        let y_min = y.iter().copied().fold(1.0, f64::min).clamp(0.002, 0.9);
+        self.0
+            .initial_guesses(x, y, w)
+            .into_iter()
+            .flat_map(|v| [0.001, 0.5 * y_min].map(|s| VanGenuchtenResidual(v.with_residual(s))))
             .collect()
     }
 }

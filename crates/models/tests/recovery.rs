@@ -7,7 +7,9 @@
 //! value and within the stated relative tolerance.
 
 use models::fit::{Curve, FitResult, fit};
-use models::{FredlundXing, Hyperbolic, KhaliliKhabbaz, Lu2010, VanGenuchten};
+use models::{
+    FredlundXing, Hyperbolic, KhaliliKhabbaz, Lu2010, VanGenuchten, VanGenuchtenResidual,
+};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -93,6 +95,16 @@ fn van_genuchten_with_fixed_residual() {
     let x = suctions(0.5, 1000.0, 30);
     let y = synthetic(&truth, &x, 0.015, 3);
     let r = fit(&truth, &x, &y, Some(&relative_weights(&y))).unwrap();
+    assert_recovered(&truth, &r, 0.05);
+}
+
+#[test]
+fn van_genuchten_with_fitted_residual() {
+    let truth = VanGenuchtenResidual(VanGenuchten::new(0.1, 2.0).with_residual(0.08));
+    let x = suctions(0.5, 1e4, 30);
+    let y = synthetic(&truth, &x, 0.015, 8);
+    let template = VanGenuchtenResidual(VanGenuchten::new(1.0, 3.0));
+    let r = fit(&template, &x, &y, Some(&relative_weights(&y))).unwrap();
     assert_recovered(&truth, &r, 0.05);
 }
 

@@ -77,6 +77,54 @@ fn fit_json_recovers_the_hyperbola_and_the_swcc() {
     assert_eq!(v["y_column"], "saturation");
     check_param(&v, "alpha_per_kpa", 0.1, 0.03);
     check_param(&v, "n", 1.8, 0.03);
+
+    // The same SWCC with the residual fitted: it must come out near 0 with the same α, n.
+    let v = json(&sscc(&[
+        "fit",
+        d,
+        "--model",
+        "van-genuchten",
+        "--fit-residual",
+        "--filter",
+        "direction=drying",
+        "--json",
+    ]));
+    check_param(&v, "alpha_per_kpa", 0.1, 0.05);
+    check_param(&v, "n", 1.8, 0.05);
+    assert!(v["parameters"]["s_res"].as_f64().unwrap() < 0.01, "{v}");
+}
+
+#[test]
+fn weights_column_is_used() {
+    // y = Su/(1 + 0.01·Su) exactly, plus one wild point with weight 0: the fit must be
+    // exact (a = 1, b = 0.01 within 1e-6) and count 8 points.
+    let dir = tempfile::tempdir().unwrap();
+    let data = dir.path().join("w.csv");
+    let mut text = String::from("suction_kpa,suction_stress_kpa,w\n");
+    for i in 0..8 {
+        let su = 2f64.powi(i) * 10.0;
+        text += &format!("{su},{},1\n", su / (1.0 + 0.01 * su));
+    }
+    text += "50,500,0\n";
+    std::fs::write(&data, text).unwrap();
+    let v = json(&sscc(&[
+        "fit",
+        data.to_str().unwrap(),
+        "--model",
+        "hyperbolic",
+        "--weights",
+        "w",
+        "--json",
+    ]));
+    assert_eq!(v["n_points"], 8);
+    assert!(
+        (v["parameters"]["a"].as_f64().unwrap() - 1.0).abs() < 1e-6,
+        "{v}"
+    );
+    assert!(
+        (v["parameters"]["b_per_kpa"].as_f64().unwrap() - 0.01).abs() < 1e-8,
+        "{v}"
+    );
 }
 
 #[test]

@@ -8,7 +8,9 @@ use crate::plot::{Figure, Series, Style};
 use crate::table_io::Table;
 use anyhow::{Context, Result};
 use models::fit::{Curve, FitError, FitResult, fit};
-use models::{FredlundXing, Hyperbolic, KhaliliKhabbaz, Lu2010, VanGenuchten};
+use models::{
+    FredlundXing, Hyperbolic, KhaliliKhabbaz, Lu2010, VanGenuchten, VanGenuchtenResidual,
+};
 use serde_json::{Map, Value, json};
 use std::path::PathBuf;
 
@@ -21,7 +23,8 @@ pub enum ModelName {
     Lu2010,
     /// Khalili & Khabbaz (1998) SSCC, χ = (Su/Su_e)^−0.55 above air entry: su_e_kpa.
     KhaliliKhabbaz,
-    /// Van Genuchten SWCC S_r(Su): alpha_per_kpa, n (residual fixed by --residual).
+    /// Van Genuchten SWCC S_r(Su): alpha_per_kpa, n (residual fixed by --residual, or
+    /// fitted as s_res with --fit-residual).
     VanGenuchten,
     /// Fredlund–Xing SWCC S_r(Su) with correction factor C(ψ): a_kpa, n, m.
     FredlundXing,
@@ -67,6 +70,9 @@ pub struct Args {
     /// Van Genuchten: fixed residual saturation S_res (0–1).
     #[arg(long, default_value_t = 0.0)]
     pub residual: f64,
+    /// Van Genuchten: fit the residual saturation s_res as a third parameter.
+    #[arg(long, conflicts_with = "residual")]
+    pub fit_residual: bool,
     /// Fredlund–Xing: residual suction ψ_r of the correction factor ("1500kPa"; a bare
     /// number is Pa), or "none" for C(ψ) = 1.
     #[arg(long, default_value = "1500kPa")]
@@ -123,6 +129,12 @@ impl Report for VanGenuchten {
     }
 }
 
+impl Report for VanGenuchtenResidual {
+    fn derived(&self) -> Vec<(&'static str, f64)> {
+        self.0.derived()
+    }
+}
+
 impl Report for FredlundXing {
     fn fixed(&self) -> Vec<(&'static str, Value)> {
         vec![("psi_r_kpa", json!(self.psi_r_kpa))]
@@ -142,10 +154,12 @@ pub fn run(args: Args) -> Result<()> {
                     args.residual
                 ));
             }
-            fit_and_report(
-                &args,
-                VanGenuchten::new(0.1, 2.0).with_residual(args.residual),
-            )
+            let vg = VanGenuchten::new(0.1, 2.0).with_residual(args.residual);
+            if args.fit_residual {
+                fit_and_report(&args, VanGenuchtenResidual(vg))
+            } else {
+                fit_and_report(&args, vg)
+            }
         }
         ModelName::FredlundXing => {
             let psi_r_kpa = if args.psi_r.trim().eq_ignore_ascii_case("none") {
