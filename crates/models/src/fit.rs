@@ -520,6 +520,63 @@ mod tests {
         assert!(matches!(e, FitError::BadPoint { index: 1, .. }), "{e}");
     }
 
+    /// y = p0·p1·x: only the product is identifiable.
+    #[derive(Debug, Clone)]
+    struct Product(f64, f64);
+
+    impl Curve for Product {
+        fn parameter_names(&self) -> &'static [&'static str] {
+            &["p0", "p1"]
+        }
+        fn bounds(&self) -> &'static [Bound] {
+            &[Bound::Positive, Bound::Positive]
+        }
+        fn parameters(&self) -> Vec<f64> {
+            vec![self.0, self.1]
+        }
+        fn with_parameters(&self, p: &[f64]) -> Self {
+            Product(p[0], p[1])
+        }
+        fn value(&self, x: f64) -> f64 {
+            self.0 * self.1 * x
+        }
+        fn gradient(&self, x: f64) -> Vec<f64> {
+            vec![self.1 * x, self.0 * x]
+        }
+        fn initial_guesses(&self, _: &[f64], _: &[f64], _: &[f64]) -> Vec<Self> {
+            vec![Product(1.0, 1.0)]
+        }
+    }
+
+    #[test]
+    fn singular_normal_matrix_is_reported() {
+        let x = [1.0, 2.0, 3.0, 4.0];
+        let y = [2.1, 3.9, 6.1, 7.9];
+        let r = fit(&Product(1.0, 1.0), &x, &y, None).unwrap();
+        // The product is still fitted: Σxy/Σx² = 59.8/30.
+        assert!((r.values[0] * r.values[1] - 59.8 / 30.0).abs() < 1e-8);
+        assert!(r.std_errors.iter().all(Option::is_none));
+        assert!(
+            r.warnings
+                .iter()
+                .any(|w| w.contains("singular") && w.contains("p0")),
+            "{:?}",
+            r.warnings
+        );
+    }
+
+    #[test]
+    fn two_sided_bound_round_trip() {
+        let b = Bound::Between(0.0, 1.0);
+        for p in [1e-6, 0.3, 0.999] {
+            let (back, d) = b.to_physical(b.to_free(p));
+            assert!((back - p).abs() < 1e-12, "{p} -> {back}");
+            assert!((d - p * (1.0 - p)).abs() < 1e-12);
+        }
+        assert_eq!(b.reached(1.0 - 1e-14), Some(1.0));
+        assert_eq!(Bound::Above(1.0).reached(1.5), None);
+    }
+
     #[test]
     fn insensitive_parameter_is_named() {
         // All x = 0: the slope p1 has no influence.
