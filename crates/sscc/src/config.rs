@@ -502,7 +502,7 @@ impl Config {
         match &s.psd {
             Some(PsdCfg::Uniform { d_max, .. }) | Some(PsdCfg::Beta { d_max, .. }) => d_max.0 / 2.0,
             Some(PsdCfg::Lognormal { d50, sigma, d_max, .. }) => {
-                d_max.map_or(d50.0 * (3.0 * sigma).exp(), |d| d.0) / 2.0
+                d_max.map_or(d50.0 * (4.0 * sigma).exp(), |d| d.0) / 2.0
             }
             Some(PsdCfg::Sieve { diameters, .. }) => diameters.iter().map(|d| d.0).fold(0.0, f64::max) / 2.0,
             None => 0.0,
@@ -545,7 +545,7 @@ impl PsdCfg {
                     return Err("sample.psd: a sieve curve needs ≥ 2 diameters and as many passing_percent values".into());
                 }
                 for w in diameters.windows(2).zip(passing_percent.windows(2)) {
-                    if !(w.0[1].0 > w.0[0].0) || w.1[1] < w.1[0] {
+                    if w.0[1].0 <= w.0[0].0 || w.1[1] < w.1[0] {
                         return Err("sample.psd: sieve diameters must increase and passing_percent must not decrease".into());
                     }
                 }
