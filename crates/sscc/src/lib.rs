@@ -7,4 +7,5 @@ pub mod plot;
 pub mod units;
 pub mod config;
 pub mod output;
+pub mod protocol;
 pub mod table_io;

@@ -1,10 +1,105 @@
-//! `sscc lattice` (not implemented yet).
+//! `sscc lattice`: SWCC/SSCC of a periodic simple-cubic or fcc lattice of touching
+//! spheres on frozen geometry (the paper's Figs. 2–3), with the `sscc run` outputs.
+
+use crate::commands::run::{check_out, report};
+use crate::config::{
+    BridgeCfg, Config, Direction, EquilibriumCfg, LatticeCfg, LatticeKind, MaterialCfg, OutputCfg, PathCfg,
+    PathControl, SampleCfg,
+};
+use crate::input_error;
+use crate::protocol::execute;
+use crate::units::serde_units::{Angle, Length, Pressure, SurfaceTension};
+use crate::units::{Dimension, parse_list, parse_quantity};
+use anyhow::Result;
+use dem::capillary::fusion::FusionRule;
+use std::path::PathBuf;
 
 /// Arguments of `sscc lattice`.
 #[derive(Debug, clap::Args)]
-pub struct Args {}
+pub struct Args {
+    /// Lattice: simple-cubic (6 contacts, critical angle 45°) or fcc (12 contacts, 30°).
+    #[arg(long, value_enum)]
+    pub packing: LatticeKind,
+    /// Sphere radius, e.g. 0.01mm.
+    #[arg(long)]
+    pub radius: String,
+    /// Suctions, e.g. "1,2,5,10,40kPa" (a unit on the last item applies to all).
+    #[arg(long)]
+    pub suctions: String,
+    /// Bridge model: young-laplace or toroidal.
+    #[arg(long, default_value = "young-laplace")]
+    pub model: bridge::Model,
+    /// Force reduction by fusion: linear, binary or none.
+    #[arg(long, default_value = "linear", value_parser = parse_fusion)]
+    pub fusion: FusionRule,
+    /// Unit cells per side of the periodic lattice.
+    #[arg(long, default_value_t = 3)]
+    pub cells: usize,
+    /// Surface tension, e.g. 0.0728N/m.
+    #[arg(long, default_value = "0.0728N/m")]
+    pub surface_tension: String,
+    /// Contact angle (degrees).
+    #[arg(long, default_value = "0")]
+    pub contact_angle: String,
+    /// Output folder.
+    #[arg(long, default_value = "sscc-out/lattice")]
+    pub out: PathBuf,
+}
 
-/// Run the command.
-pub fn run(_args: Args) -> anyhow::Result<()> {
-    anyhow::bail!("`sscc lattice` is not implemented yet")
+impl Args {
+    /// The equivalent experiment: the lattice, the suctions as a drying path on frozen
+    /// geometry (M_sat at the lowest suction).
+    pub fn config(&self) -> Result<Config> {
+        let radius = parse_quantity(&self.radius, Dimension::Length).map_err(|e| input_error!("--radius: {e}"))?;
+        let suctions =
+            parse_list(&self.suctions, Dimension::Pressure).map_err(|e| input_error!("--suctions: {e}"))?;
+        let gamma = parse_quantity(&self.surface_tension, Dimension::SurfaceTension)
+            .map_err(|e| input_error!("--surface-tension: {e}"))?;
+        let theta =
+            parse_quantity(&self.contact_angle, Dimension::Angle).map_err(|e| input_error!("--contact-angle: {e}"))?;
+        let cfg = Config {
+            name: Some(format!("{:?} lattice, R = {} mm", self.packing, radius * 1e3)),
+            sample: SampleCfg {
+                particles: None,
+                psd: None,
+                lattice: Some(LatticeCfg { kind: self.packing, radius: Length(radius), cells: self.cells }),
+                packing: None,
+                net_stress: Pressure(0.0),
+                compaction_friction: Angle(0.0),
+                seed: 0,
+            },
+            material: MaterialCfg { surface_tension: SurfaceTension(gamma), contact_angle: Some(Angle(theta)), ..MaterialCfg::default() },
+            bridge: BridgeCfg { model: self.model, fusion: self.fusion },
+            path: PathCfg {
+                suctions: Some(suctions.into_iter().map(Pressure).collect()),
+                log_range: None,
+                direction: Direction::Drying,
+                control: PathControl::Frozen,
+                m_sat: None,
+            },
+            equilibrium: EquilibriumCfg::default(),
+            output: OutputCfg::default(),
+        };
+        cfg.validate().map_err(|e| input_error!("{e}"))?;
+        Ok(cfg)
+    }
+}
+
+/// Parse a fusion rule name for clap.
+fn parse_fusion(s: &str) -> Result<FusionRule, String> {
+    match s {
+        "linear" => Ok(FusionRule::Linear),
+        "binary" => Ok(FusionRule::Binary),
+        "none" => Ok(FusionRule::None),
+        _ => Err(format!("{s:?}: expected linear, binary or none")),
+    }
+}
+
+/// Run the lattice verification.
+pub fn run(args: Args) -> Result<()> {
+    check_out(&args.out)?;
+    let cfg = args.config()?;
+    let outcome = execute(&cfg, &args.out, "sscc lattice")?;
+    report(&outcome);
+    Ok(())
 }

@@ -1,0 +1,190 @@
+//! Protocols: prepare a sample, drive it along a suction path, and write every state as
+//! it finishes (`states.csv`, `summary.json`, plots, ParaView snapshots).
+
+pub mod path;
+pub mod sample;
+
+use crate::config::Config;
+use crate::output::states::{StateRecord, StatesWriter, write_json};
+use crate::output::vtk::{BridgeSegment, PvdSeries, write_bridges, write_particles};
+use anyhow::{Context, Result};
+use dem::Simulation;
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// What a run records about itself (written into `config.toml` and `summary.json`).
+#[derive(Debug, Clone, Serialize)]
+pub struct RunInfo {
+    /// sscc version.
+    pub version: &'static str,
+    /// Random seed of the sample.
+    pub seed: u64,
+    /// Worker threads.
+    pub threads: usize,
+    /// Where the configuration came from.
+    pub source: String,
+}
+
+#[derive(Serialize)]
+struct Resolved<'a> {
+    run: &'a RunInfo,
+    #[serde(flatten)]
+    config: &'a Config,
+}
+
+/// The hyperbolic SSCC fitted to the drying states.
+#[derive(Debug, Clone, Serialize)]
+pub struct HyperbolicFit {
+    /// a (-): 1/a is the initial slope.
+    pub a: f64,
+    /// b (1/kPa): 1/b is the asymptotic suction stress.
+    pub b_per_kpa: f64,
+    /// Standard errors of (a, b) (NaN when the data cannot constrain them).
+    pub std_errors: [f64; 2],
+    /// Coefficient of determination.
+    pub r2: f64,
+}
+
+#[derive(Serialize)]
+struct Summary<'a> {
+    run: &'a RunInfo,
+    name: Option<&'a str>,
+    particles: usize,
+    states_done: usize,
+    states_planned: usize,
+    all_converged: bool,
+    wall_seconds: f64,
+    fit_hyperbolic: Option<&'a HyperbolicFit>,
+    states: &'a [StateRecord],
+}
+
+/// Outcome of a finished run.
+#[derive(Debug, Clone)]
+pub struct RunOutcome {
+    /// The states, in path order.
+    pub states: Vec<StateRecord>,
+    /// The hyperbolic fit, when the drying states allow one.
+    pub fit: Option<HyperbolicFit>,
+    /// Output folder.
+    pub out: PathBuf,
+    /// Wall time (s).
+    pub wall_seconds: f64,
+}
+
+/// Set the worker thread count (0: all cores) and return the count in use.
+pub fn init_threads(threads: usize) -> usize {
+    // Building the global pool twice (tests, repeated runs) is harmless: keep the first.
+    let _ = rayon::ThreadPoolBuilder::new().num_threads(threads).build_global();
+    rayon::current_num_threads()
+}
+
+/// Run the experiment `cfg` into `out`; `source` names the configuration in the records.
+pub fn execute(cfg: &Config, out: &Path, source: &str) -> Result<RunOutcome> {
+    let start = Instant::now();
+    let threads = init_threads(cfg.output.threads);
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let info = RunInfo { version: env!("CARGO_PKG_VERSION"), seed: cfg.sample.seed, threads, source: source.to_string() };
+    let resolved = toml::to_string_pretty(&Resolved { run: &info, config: cfg })?;
+    std::fs::write(out.join("config.toml"), resolved).context("writing config.toml")?;
+
+    let mut sim = sample::prepare(cfg)?;
+    std::fs::write(out.join("packing.txt"), sim.packing().to_yade_text()).context("writing packing.txt")?;
+    let table = Arc::new(sample::bridge_table(cfg, &sim)?);
+
+    let vtk_dir = out.join("vtk");
+    if cfg.output.vtk {
+        std::fs::create_dir_all(&vtk_dir)?;
+    }
+    let mut particles_pvd = PvdSeries::new(out.join("particles.pvd"));
+    let mut bridges_pvd = PvdSeries::new(out.join("bridges.pvd"));
+    let mut writer = StatesWriter::create(out, cfg.output.plots)?;
+    let planned = path::states(cfg).len();
+    let particles = sim.len();
+    let result = path::run_path(&mut sim, cfg, table, |sim, row| {
+        if cfg.output.vtk {
+            let k = row.state;
+            snapshot(sim, &vtk_dir, k)?;
+            particles_pvd.push(k as f64, &format!("vtk/particles_{k:04}.vtp"))?;
+            bridges_pvd.push(k as f64, &format!("vtk/bridges_{k:04}.vtp"))?;
+        }
+        eprintln!(
+            "state {:>2}/{planned}: Su = {:>9.4} kPa  Sr = {:.4}  σs = {:>8.4} kPa  Ke = {:.2}  Me = {:.2}  steps {}{}",
+            row.state + 1,
+            row.suction_kpa,
+            row.saturation,
+            row.suction_stress_kpa,
+            row.bridges_per_particle,
+            row.mean_fusion_number,
+            row.steps,
+            if row.converged { "" } else { " (step cap reached: not in equilibrium)" }
+        );
+        writer.push(row)?;
+        write_summary(out, &info, cfg, particles, planned, writer.rows(), None, start)
+    });
+    let fit = fit_hyperbolic(writer.rows());
+    write_summary(out, &info, cfg, particles, planned, writer.rows(), fit.as_ref(), start)?;
+    result?;
+    Ok(RunOutcome { states: writer.rows().to_vec(), fit, out: out.to_path_buf(), wall_seconds: start.elapsed().as_secs_f64() })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn write_summary(
+    out: &Path,
+    run: &RunInfo,
+    cfg: &Config,
+    particles: usize,
+    planned: usize,
+    states: &[StateRecord],
+    fit: Option<&HyperbolicFit>,
+    start: Instant,
+) -> Result<()> {
+    let summary = Summary {
+        run,
+        name: cfg.name.as_deref(),
+        particles,
+        states_done: states.len(),
+        states_planned: planned,
+        all_converged: states.iter().all(|s| s.converged),
+        wall_seconds: start.elapsed().as_secs_f64(),
+        fit_hyperbolic: fit,
+        states,
+    };
+    write_json(&out.join("summary.json"), &summary)
+}
+
+/// Fit σ_s = Su/(a + b·Su) to the drying states with Su > 0.
+fn fit_hyperbolic(rows: &[StateRecord]) -> Option<HyperbolicFit> {
+    let (x, y): (Vec<f64>, Vec<f64>) = rows
+        .iter()
+        .filter(|r| r.direction == "drying" && r.suction_kpa > 0.0 && r.suction_stress_kpa.is_finite())
+        .map(|r| (r.suction_kpa, r.suction_stress_kpa))
+        .unzip();
+    if x.len() < 3 {
+        return None;
+    }
+    let fit = models::fit(&models::Hyperbolic::new(1.0, 0.1), &x, &y, None).ok()?;
+    let se = |j: usize| fit.std_errors[j].unwrap_or(f64::NAN);
+    Some(HyperbolicFit { a: fit.model.a, b_per_kpa: fit.model.b_per_kpa, std_errors: [se(0), se(1)], r2: fit.r2 })
+}
+
+/// Write the particle and bridge snapshots of state `k`.
+fn snapshot(sim: &Simulation, dir: &Path, k: usize) -> Result<()> {
+    let pos = sim.positions();
+    let bridges: Vec<BridgeSegment> = sim
+        .bridges()
+        .iter()
+        .map(|b| {
+            let a = pos[b.i as usize];
+            BridgeSegment { a, b: a + b.normal * b.branch_length, force: b.force, volume: b.volume, fusion: b.fusion }
+        })
+        .collect();
+    let mut coordination = vec![0u32; sim.len()];
+    for c in sim.contacts() {
+        coordination[c.i as usize] += 1;
+        coordination[c.j as usize] += 1;
+    }
+    write_particles(&dir.join(format!("particles_{k:04}.vtp")), pos, sim.radii(), &coordination)?;
+    write_bridges(&dir.join(format!("bridges_{k:04}.vtp")), &bridges)
+}

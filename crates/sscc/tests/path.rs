@@ -1,0 +1,95 @@
+//! Suction paths on small random packings: drying/wetting hysteresis, and an
+//! interrupted run that keeps its finished states.
+
+use sscc::config::Config;
+use sscc::protocol::execute;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn small(direction: &str, control: &str, suctions: &str, particles: usize) -> String {
+    format!(
+        r#"
+        [sample]
+        particles = {particles}
+        psd = {{ kind = "uniform", d_min = "0.045 mm", d_max = "0.055 mm" }}
+        net_stress = "20 kPa"
+        seed = 3
+        [path]
+        suctions = [{suctions}]
+        direction = "{direction}"
+        control = "{control}"
+        [output]
+        vtk = false
+        plots = false
+        "#
+    )
+}
+
+#[test]
+fn drying_and_wetting_differ_at_the_same_suction() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = small("drying-wetting", "frozen", r#""1 kPa", "10 kPa", "100 kPa""#, 250);
+    let cfg = Config::parse(&text, "test").unwrap();
+    let s = execute(&cfg, dir.path(), "test").unwrap().states;
+    assert_eq!(s.len(), 5);
+    let (dry, wet) = (&s[0], &s[4]);
+    assert_eq!((dry.direction, wet.direction), ("drying", "wetting"));
+    assert!((dry.suction_kpa - wet.suction_kpa).abs() < 1e-12);
+    // A wet start bridges every pair within its rupture gap; after drying to 100 kPa
+    // bridges re-form only at contact, so the wetting branch holds fewer bridges and less
+    // water at the same suction.
+    assert!(
+        dry.bridges_per_particle > wet.bridges_per_particle + 0.5,
+        "Ke drying {} vs wetting {}",
+        dry.bridges_per_particle,
+        wet.bridges_per_particle
+    );
+    assert!(dry.saturation > wet.saturation, "Sr drying {} vs wetting {}", dry.saturation, wet.saturation);
+    // Bridges at contact never break on frozen geometry: Ke on wetting ≥ the contacts'.
+    assert!(wet.bridges_per_particle >= wet.coordination_number - 1e-9);
+    // Suction stress grows with suction on the drying branch of this pendular range.
+    assert!(s[1].suction_stress_kpa > 0.0 && s[2].suction_stress_kpa > s[1].suction_stress_kpa * 0.5);
+}
+
+#[test]
+fn an_interrupted_run_keeps_its_finished_states() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("run.toml");
+    let suctions = (1..=12).map(|k| format!("\"{k} kPa\"")).collect::<Vec<_>>().join(", ");
+    std::fs::write(&cfg, small("drying", "net-stress", &suctions, 300)).unwrap();
+    let out = dir.path().join("out");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sscc"))
+        .args(["run", cfg.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let csv = out.join("states.csv");
+    let start = Instant::now();
+    let rows = loop {
+        let n = std::fs::read_to_string(&csv).map(|t| t.lines().count()).unwrap_or(0);
+        if n >= 3 || start.elapsed() > Duration::from_secs(300) {
+            break n;
+        }
+        if let Ok(Some(status)) = child.try_wait() {
+            panic!("run ended early with {status}");
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(rows >= 3, "no states after 300 s");
+    // Every finished state is a complete row, and the summary is valid JSON that counts them.
+    let mut reader = csv::Reader::from_path(&csv).unwrap();
+    let headers = reader.headers().unwrap().clone();
+    assert_eq!(&headers[0], "state");
+    let records: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
+    assert!(records.len() >= 2 && records.len() < 12, "{} rows", records.len());
+    for r in &records {
+        assert_eq!(r.len(), headers.len());
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["states_done"].as_u64().unwrap() >= records.len() as u64 - 1);
+    assert!(out.join("config.toml").exists());
+}
