@@ -6,6 +6,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
+use crate::capillary::{BridgeRecord, Capillary, CapillarySettings};
 use crate::cell::Cell;
 use crate::contact::{self, ContactLaw, PairBuffers};
 use crate::integrator::{self, StepInput};
@@ -161,6 +162,7 @@ pub struct Simulation {
     capillary_sums: PairSums,
     stress: StressReport,
     steps: u64,
+    capillary: Option<Capillary>,
 }
 
 fn check_material(m: &Material) -> Result<(), SimError> {
@@ -243,6 +245,7 @@ impl Simulation {
             capillary_sums: PairSums::default(),
             stress: StressReport::default(),
             steps: 0,
+            capillary: None,
         };
         sim.dt = sim.critical_time_step() * params.dt_safety;
         Ok(sim)
@@ -298,6 +301,9 @@ impl Simulation {
             self.neighbours
                 .rebuild(&mut self.state, &self.cell, &mut self.pairs);
             self.buf.resize(self.pairs.len());
+            if let Some(cap) = &mut self.capillary {
+                cap.invalidate(self.pairs.len());
+            }
         }
         let t = self.timers.lap(Stage::Neighbours, t);
         contact::geometry(&self.pairs, &self.state.pos, &self.cell, &mut self.buf);
@@ -311,7 +317,10 @@ impl Simulation {
             &mut self.buf,
         );
         let t = self.timers.lap(Stage::Contact, t);
-        self.capillary_sums = PairSums::default();
+        self.capillary_sums = match &mut self.capillary {
+            Some(cap) => cap.stage(&self.state, &mut self.pairs, &mut self.buf),
+            None => PairSums::default(),
+        };
         let t = self.timers.lap(Stage::Capillary, t);
         self.stress =
             StressReport::new(&self.contact_sums, &self.capillary_sums, self.cell.volume());
@@ -572,5 +581,64 @@ impl Simulation {
     /// capillary stage; the pair list is rebuilt at the next step.
     pub fn set_interaction_range(&mut self, range: f64) {
         self.neighbours.set_range(range.max(0.0));
+    }
+
+    /// Switch the capillary interaction on (or update its settings, keeping the bridges)
+    /// or off (all bridges removed). The interaction range is set to cover the largest
+    /// rupture gap at the current suction.
+    pub fn set_capillary(&mut self, settings: Option<CapillarySettings>) {
+        match settings {
+            Some(s) => {
+                match &mut self.capillary {
+                    Some(cap) => cap.set_settings(s),
+                    None => self.capillary = Some(Capillary::new(s)),
+                }
+                self.update_capillary_range();
+            }
+            None => {
+                self.capillary = None;
+                self.pairs.bridge.fill(false);
+                self.set_interaction_range(0.0);
+            }
+        }
+    }
+
+    /// The capillary settings, when the interaction is on.
+    pub fn capillary(&self) -> Option<&CapillarySettings> {
+        self.capillary.as_ref().map(Capillary::settings)
+    }
+
+    /// Set the suction (Pa, clamped to ≥ 0); bridges beyond the new rupture gaps break
+    /// at the next evaluation. No effect while the capillary interaction is off.
+    pub fn set_suction(&mut self, suction: f64) {
+        if let Some(cap) = &mut self.capillary {
+            cap.set_suction(suction.max(0.0));
+            self.update_capillary_range();
+        }
+    }
+
+    /// Whether bridges form at every pair within its rupture gap (true for the first
+    /// state of a drying path) or only at contact.
+    pub fn set_form_within_rupture(&mut self, on: bool) {
+        if let Some(cap) = &mut self.capillary {
+            cap.set_form_within_rupture(on);
+        }
+    }
+
+    /// The liquid bridges of the last evaluated interactions.
+    pub fn bridges(&self) -> Vec<BridgeRecord> {
+        self.capillary.as_ref().map_or_else(Vec::new, |cap| {
+            cap.records(&self.state, &self.pairs, &self.buf)
+        })
+    }
+
+    fn update_capillary_range(&mut self) {
+        if let Some(cap) = &self.capillary {
+            let r = &self.state.radius;
+            let r_min = r.iter().copied().fold(f64::INFINITY, f64::min);
+            let r_max = r.iter().copied().fold(0.0, f64::max);
+            let range = cap.interaction_range(r_min, r_max);
+            self.set_interaction_range(range);
+        }
     }
 }

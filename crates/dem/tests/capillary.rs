@@ -1,0 +1,136 @@
+//! Capillary stage against the bridge table and hand-computed capillary stress.
+
+use std::sync::Arc;
+
+use bridge::{Model, Table, TableSpec};
+use dem::capillary::CapillarySettings;
+use dem::capillary::fusion::FusionRule;
+use dem::{Material, Packing, SimParams, Simulation};
+use glam::DVec3;
+
+const GAMMA: f64 = 0.0728;
+
+/// Toroidal tables build in milliseconds; the stage is model-agnostic.
+fn table(r_max: f64, u_max: f64) -> Arc<Table> {
+    Arc::new(Table::build(&TableSpec::new(Model::Toroidal, 0.0, r_max, u_max)).unwrap())
+}
+
+fn settings(table: &Arc<Table>, suction: f64, form: bool) -> CapillarySettings {
+    CapillarySettings {
+        table: table.clone(),
+        gamma: GAMMA,
+        suction,
+        rule: FusionRule::Linear,
+        form_within_rupture: form,
+    }
+}
+
+fn sim(positions: Vec<DVec3>, radii: Vec<f64>, cell: DVec3) -> Simulation {
+    let p = Packing {
+        positions,
+        radii,
+        cell,
+        clump: None,
+    };
+    Simulation::new(p, Material::default(), SimParams::default()).unwrap()
+}
+
+#[test]
+fn two_sphere_bridge_follows_the_table_and_breaks_beyond_rupture() {
+    let (r1, r2, su) = (1e-3, 1.5e-3, 1e3);
+    let tab = table(2.0, 100.0);
+    let (r, u) = (r2 / r1, su * r2 / GAMMA);
+    let d_rupt = tab.rupture_gap_star(r, u) * r2;
+    let x1 = DVec3::splat(5e-3);
+    let gap0 = 0.3 * d_rupt;
+    let mut s = sim(
+        vec![x1, x1 + DVec3::X * (r1 + r2 + gap0)],
+        vec![r1, r2],
+        DVec3::splat(20e-3),
+    );
+    // Without drying initialisation a bridge only forms at contact.
+    s.set_capillary(Some(settings(&tab, su, false)));
+    s.update_interactions();
+    assert!(s.bridges().is_empty());
+    assert!(s.interaction_range() >= d_rupt);
+    s.set_capillary(Some(settings(&tab, su, true)));
+    s.update_interactions();
+    s.set_form_within_rupture(false);
+    let check = |s: &Simulation| {
+        let b = s.bridges();
+        assert_eq!(b.len(), 1);
+        let b = b[0];
+        let expected = tab.lookup(r, u, b.gap / r2).unwrap();
+        let f = expected.force_star * std::f64::consts::TAU * GAMMA * r2;
+        assert!((b.force_raw - f).abs() < 1e-9 * f, "{} vs {f}", b.force_raw);
+        assert_eq!(b.fusion, 0);
+        assert_eq!(b.force, b.force_raw);
+        // δ1 on the smaller sphere (index 0).
+        assert!((b.delta_i - expected.delta1).abs() < 1e-9);
+        assert!((b.delta_j - expected.delta2).abs() < 1e-9);
+        assert!((b.volume - expected.volume_star * r2.powi(3)).abs() < 1e-9 * b.volume);
+        // Attraction: the capillary stress is positive, σ_xx = F·|l|/V.
+        let sxx = f * b.branch_length / 20e-3f64.powi(3);
+        assert!((s.stress().capillary.x_axis.x - sxx).abs() < 1e-9 * sxx);
+        assert!((s.stress().net.x_axis.x + sxx).abs() < 1e-9 * sxx);
+        b.gap
+    };
+    assert!((check(&s) - gap0).abs() < 1e-12);
+    // Pull sphere 1 to 0.95 D_rupt: the bridge persists.
+    s.set_fixed(0, true);
+    s.set_fixed(1, true);
+    let steps = 200;
+    s.set_velocity(1, DVec3::X * (0.65 * d_rupt / (steps as f64 * s.dt())));
+    s.run(steps);
+    s.update_interactions();
+    assert!((check(&s) - 0.95 * d_rupt).abs() < 1e-6 * d_rupt);
+    // Beyond rupture it breaks, and does not re-form on the way back.
+    s.run(steps / 10);
+    s.update_interactions();
+    assert!(s.bridges().is_empty());
+    assert_eq!(s.stress().capillary.x_axis.x, 0.0);
+    s.set_velocity(1, -DVec3::X * (0.65 * d_rupt / (steps as f64 * s.dt())));
+    s.run(steps / 5);
+    s.update_interactions();
+    assert!(s.bridges().is_empty());
+}
+
+#[test]
+fn capillary_stress_of_a_periodic_chain() {
+    // Two touching spheres in a cell of length 4R along x: every sphere has two bridges
+    // (to the other sphere directly and through the boundary), opposite each other, so
+    // no fusion. σ_cap_xx = (1/V)·2·F·2R, other components zero.
+    let (rad, su) = (0.5e-3, 2e3);
+    let tab = table(1.0, 50.0);
+    let cell = DVec3::new(4.0 * rad, 10.0 * rad, 10.0 * rad);
+    let y = 5.0 * rad;
+    let mut s = sim(
+        vec![DVec3::new(rad, y, y), DVec3::new(3.0 * rad, y, y)],
+        vec![rad, rad],
+        cell,
+    );
+    s.set_capillary(Some(settings(&tab, su, false)));
+    s.update_interactions();
+    let b = s.bridges();
+    assert_eq!(b.len(), 2);
+    let u = su * rad / GAMMA;
+    let f = tab.lookup(1.0, u, 0.0).unwrap().force_star * std::f64::consts::TAU * GAMMA * rad;
+    let v = cell.x * cell.y * cell.z;
+    let sxx = 2.0 * f * 2.0 * rad / v;
+    let cap = s.stress().capillary;
+    assert!(
+        (cap.x_axis.x - sxx).abs() < 1e-9 * sxx,
+        "{} vs {sxx}",
+        cap.x_axis.x
+    );
+    for (k, x) in cap.to_cols_array().iter().enumerate() {
+        if k != 0 {
+            assert!(x.abs() < 1e-12 * sxx, "component {k}: {x}");
+        }
+    }
+    assert!((s.stress().suction_stress() - sxx / 3.0).abs() < 1e-9 * sxx);
+    assert!(b.iter().all(|b| b.fusion == 0 && b.gap.abs() < 1e-15));
+    // The resultant on each sphere vanishes by symmetry.
+    s.run(1);
+    assert!(s.state().force.iter().all(|x| x.length() < 1e-9 * f));
+}
