@@ -207,6 +207,16 @@ fn linear(x: f64, n: usize) -> (usize, usize, f64) {
 /// First index and weights of 4-point Lagrange interpolation on `n` uniform nodes
 /// (linear for 2–3 nodes, constant for 1).
 #[inline(always)]
+/// Number of weights [`lagrange4`] uses on an axis of `n` nodes: 4 (cubic), 2 (linear
+/// below 4 nodes) or 1.
+fn taps(n: usize) -> usize {
+    match n {
+        4.. => 4,
+        2 | 3 => 2,
+        _ => 1,
+    }
+}
+
 fn lagrange4(x: f64, n: usize) -> (usize, [f64; 4]) {
     if n >= 4 {
         let x = x.clamp(0.0, (n - 1) as f64);
@@ -276,10 +286,10 @@ impl Table {
         let (ir, wr) = lagrange4(x, n_r);
         let (iu, wu) = lagrange4(w, n_u);
         let mut d = 0.0;
-        for (a, &cr) in wr.iter().enumerate().take(n_r.min(4)) {
+        for (a, &cr) in wr.iter().enumerate().take(taps(n_r)) {
             let row = &self.rupture[(ir + a) * n_u + iu..];
             let mut acc = 0.0;
-            for (b, &cu) in wu.iter().enumerate().take(n_u.min(4)) {
+            for (b, &cu) in wu.iter().enumerate().take(taps(n_u)) {
                 acc += cu * row[b];
             }
             d += cr * acc;
