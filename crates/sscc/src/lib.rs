@@ -9,3 +9,4 @@ pub mod config;
 pub mod output;
 pub mod protocol;
 pub mod table_io;
+pub mod tables;
