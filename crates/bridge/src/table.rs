@@ -48,13 +48,18 @@ impl TableSpec {
     /// solves (tests/table.rs states the measured errors).
     pub fn new(model: Model, theta: f64, r_max: f64, u_star_max: f64) -> TableSpec {
         const U_CORNER: f64 = 0.05;
+        // At least 4 nodes on a non-trivial axis, so that D*_rupt is always cubic.
         let n_r = if r_max > 1.0 {
-            ((r_max.ln() * 8.0).ceil() as usize + 1).max(2)
+            ((r_max.ln() * 8.0).ceil() as usize + 1).max(4)
         } else {
             1
         };
         let span_u = ((u_star_max + U_CORNER) / U_CORNER).ln();
-        let n_u = ((span_u * 8.0).ceil() as usize + 1).max(2);
+        let n_u = if u_star_max > 0.0 {
+            ((span_u * 8.0).ceil() as usize + 1).max(4)
+        } else {
+            2
+        };
         TableSpec {
             model,
             theta,
@@ -204,20 +209,11 @@ fn linear(x: f64, n: usize) -> (usize, usize, f64) {
     (i, i + 1, x - i as f64)
 }
 
-/// First index and weights of 4-point Lagrange interpolation on `n` uniform nodes
-/// (linear for 2–3 nodes, constant for 1).
+/// First index, weights and number of used weights (taps) of 4-point Lagrange
+/// interpolation on `n` uniform nodes: 4 taps (cubic) from 4 nodes, 2 (linear) for 2–3
+/// nodes, 1 (constant) for a single node.
 #[inline(always)]
-/// Number of weights [`lagrange4`] uses on an axis of `n` nodes: 4 (cubic), 2 (linear
-/// below 4 nodes) or 1.
-fn taps(n: usize) -> usize {
-    match n {
-        4.. => 4,
-        2 | 3 => 2,
-        _ => 1,
-    }
-}
-
-fn lagrange4(x: f64, n: usize) -> (usize, [f64; 4]) {
+fn lagrange4(x: f64, n: usize) -> (usize, [f64; 4], usize) {
     if n >= 4 {
         let x = x.clamp(0.0, (n - 1) as f64);
         let i0 = ((x as usize).saturating_sub(1)).min(n - 4);
@@ -231,12 +227,13 @@ fn lagrange4(x: f64, n: usize) -> (usize, [f64; 4]) {
                 -a * b * d / 2.0,
                 a * b * c / 6.0,
             ],
+            4,
         )
     } else if n >= 2 {
         let (i, _, t) = linear(x, n);
-        (i, [1.0 - t, t, 0.0, 0.0])
+        (i, [1.0 - t, t, 0.0, 0.0], 2)
     } else {
-        (0, [1.0, 0.0, 0.0, 0.0])
+        (0, [1.0, 0.0, 0.0, 0.0], 1)
     }
 }
 
@@ -283,13 +280,13 @@ impl Table {
     #[inline(always)]
     fn rupture_at(&self, x: f64, w: f64) -> f64 {
         let (n_r, n_u) = (self.spec.n_r, self.spec.n_u);
-        let (ir, wr) = lagrange4(x, n_r);
-        let (iu, wu) = lagrange4(w, n_u);
+        let (ir, wr, taps_r) = lagrange4(x, n_r);
+        let (iu, wu, taps_u) = lagrange4(w, n_u);
         let mut d = 0.0;
-        for (a, &cr) in wr.iter().enumerate().take(taps(n_r)) {
+        for (a, &cr) in wr.iter().enumerate().take(taps_r) {
             let row = &self.rupture[(ir + a) * n_u + iu..];
             let mut acc = 0.0;
-            for (b, &cu) in wu.iter().enumerate().take(taps(n_u)) {
+            for (b, &cu) in wu.iter().enumerate().take(taps_u) {
                 acc += cu * row[b];
             }
             d += cr * acc;

@@ -155,20 +155,24 @@ fn table_is_send_and_sync() {
 
 #[test]
 fn narrow_tables_with_few_ratio_nodes_interpolate() {
-    // A narrow size distribution (r_max = 1.22) gets fewer than 4 nodes in ln r, where
-    // the rupture gap falls back to linear interpolation.
-    let spec = TableSpec::new(Model::Toroidal, 0.0, 1.222, 38.0);
-    assert!(spec.n_r < 4, "n_r = {}", spec.n_r);
-    let t = Table::build(&spec).unwrap();
-    for &(r, u) in &[(1.0, 0.0), (1.1, 5.0), (1.222, 38.0)] {
-        let direct = bridge::rupture(Model::Toroidal, r, 0.0, u)
-            .unwrap()
-            .gap_star;
-        let tab = t.rupture_gap_star(r, u);
-        assert!(
-            (tab / direct - 1.0).abs() < 5e-3,
-            "r {r} u* {u}: {tab} vs {direct}"
-        );
-        assert!(t.lookup(r, u, 0.5 * direct).is_some());
+    // A narrow size distribution (r_max = 1.222): the default spec keeps 4 nodes in ln r
+    // (cubic rupture gap, 1e-5); axes of 2–3 nodes fall back to linear interpolation
+    // without reading past the table.
+    let default = TableSpec::new(Model::Toroidal, 0.0, 1.222, 38.0);
+    assert_eq!(default.n_r, 4);
+    for (n_r, tol) in [(default.n_r, 1e-5), (3, 5e-3), (2, 5e-3)] {
+        let spec = TableSpec { n_r, ..default };
+        let t = Table::build(&spec).unwrap();
+        for &(r, u) in &[(1.0, 0.0), (1.1, 5.0), (1.222, 38.0)] {
+            let direct = bridge::rupture(Model::Toroidal, r, 0.0, u)
+                .unwrap()
+                .gap_star;
+            let tab = t.rupture_gap_star(r, u);
+            assert!(
+                (tab / direct - 1.0).abs() < tol,
+                "n_r {n_r}: r {r} u* {u}: {tab} vs {direct}"
+            );
+            assert!(t.lookup(r, u, 0.5 * direct).is_some());
+        }
     }
 }
