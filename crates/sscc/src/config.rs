@@ -324,7 +324,10 @@ impl Default for MaterialCfg {
 
 impl Default for BridgeCfg {
     fn default() -> Self {
-        BridgeCfg { model: default_model(), fusion: Default::default() }
+        BridgeCfg {
+            model: default_model(),
+            fusion: Default::default(),
+        }
     }
 }
 
@@ -341,7 +344,11 @@ impl Default for EquilibriumCfg {
 
 impl Default for OutputCfg {
     fn default() -> Self {
-        OutputCfg { vtk: true, plots: true, threads: 0 }
+        OutputCfg {
+            vtk: true,
+            plots: true,
+            threads: 0,
+        }
     }
 }
 
@@ -363,7 +370,9 @@ impl PathCfg {
             (None, Some(r)) => {
                 let n = r.points.max(2);
                 let (a, b) = (r.from.0.ln(), r.to.0.ln());
-                (0..n).map(|k| (a + (b - a) * k as f64 / (n - 1) as f64).exp()).collect()
+                (0..n)
+                    .map(|k| (a + (b - a) * k as f64 / (n - 1) as f64).exp())
+                    .collect()
             }
             (None, None) => Vec::new(),
         };
@@ -392,16 +401,25 @@ impl Config {
     /// Parse and validate configuration text; `origin` names it in errors.
     pub fn parse(text: &str, origin: &str) -> Result<Config> {
         let config: Config = toml::from_str(text).map_err(|e| input_error!("{origin}: {e}"))?;
-        config.validate().map_err(|e| input_error!("{origin}: {e}"))?;
+        config
+            .validate()
+            .map_err(|e| input_error!("{origin}: {e}"))?;
         Ok(config)
     }
 
     /// Check values a parser cannot: ranges, exclusive choices, the tables' domain.
     pub fn validate(&self) -> std::result::Result<(), String> {
         let s = &self.sample;
-        let sources = [s.particles.is_some() || s.psd.is_some(), s.lattice.is_some(), s.packing.is_some()];
+        let sources = [
+            s.particles.is_some() || s.psd.is_some(),
+            s.lattice.is_some(),
+            s.packing.is_some(),
+        ];
         if sources.iter().filter(|&&b| b).count() != 1 {
-            return Err("[sample] needs exactly one of: `particles` with `psd`, `lattice`, or `packing`".into());
+            return Err(
+                "[sample] needs exactly one of: `particles` with `psd`, `lattice`, or `packing`"
+                    .into(),
+            );
         }
         if s.particles.is_some() != s.psd.is_some() {
             return Err("[sample] a random packing needs both `particles` and `psd`".into());
@@ -410,17 +428,26 @@ impl Config {
             return Err("sample.particles = 0: expected at least 1 sphere".into());
         }
         if !(s.net_stress.0.is_finite() && s.net_stress.0 >= 0.0) {
-            return Err(format!("sample.net_stress = {} Pa: expected a pressure ≥ 0", s.net_stress.0));
+            return Err(format!(
+                "sample.net_stress = {} Pa: expected a pressure ≥ 0",
+                s.net_stress.0
+            ));
         }
         if let Some(psd) = &s.psd {
             psd.validate()?;
         }
         if let Some(l) = &s.lattice {
             if !(l.radius.0 > 0.0 && l.radius.0.is_finite()) {
-                return Err(format!("sample.lattice.radius = {} m: expected a length > 0", l.radius.0));
+                return Err(format!(
+                    "sample.lattice.radius = {} m: expected a length > 0",
+                    l.radius.0
+                ));
             }
             if l.cells < 2 {
-                return Err(format!("sample.lattice.cells = {}: expected at least 2", l.cells));
+                return Err(format!(
+                    "sample.lattice.cells = {}: expected at least 2",
+                    l.cells
+                ));
             }
         }
         let m = &self.material;
@@ -436,23 +463,38 @@ impl Config {
             }
         }
         if !(0.0..1.0).contains(&m.damping) {
-            return Err(format!("material.damping = {}: expected a value in [0, 1)", m.damping));
+            return Err(format!(
+                "material.damping = {}: expected a value in [0, 1)",
+                m.damping
+            ));
         }
         if !(0.0..90f64.to_radians()).contains(&m.friction.0) {
-            return Err(format!("material.friction = {}°: expected [0°, 90°)", m.friction.0.to_degrees()));
+            return Err(format!(
+                "material.friction = {}°: expected [0°, 90°)",
+                m.friction.0.to_degrees()
+            ));
         }
         if !(0.0..80f64.to_radians()).contains(&m.theta()) {
-            return Err(format!("material.contact_angle = {}°: expected [0°, 80°)", m.theta().to_degrees()));
+            return Err(format!(
+                "material.contact_angle = {}°: expected [0°, 80°)",
+                m.theta().to_degrees()
+            ));
         }
         let p = &self.path;
         match (&p.suctions, &p.log_range) {
-            (Some(_), Some(_)) => return Err("[path] give either `suctions` or `log_range`, not both".into()),
+            (Some(_), Some(_)) => {
+                return Err("[path] give either `suctions` or `log_range`, not both".into());
+            }
             (None, None) => return Err("[path] needs `suctions` (a list) or `log_range`".into()),
             (Some(list), None) => {
                 if list.is_empty() {
                     return Err("path.suctions is empty: expected at least one suction".into());
                 }
-                if let Some((k, v)) = list.iter().enumerate().find(|(_, v)| !(v.0 >= 0.0 && v.0.is_finite())) {
+                if let Some((k, v)) = list
+                    .iter()
+                    .enumerate()
+                    .find(|(_, v)| !(v.0 >= 0.0 && v.0.is_finite()))
+                {
                     return Err(format!(
                         "path.suctions[{k}] = {} kPa: suction Su = u_a − u_w must be ≥ 0",
                         v.0 / 1e3
@@ -468,7 +510,10 @@ impl Config {
                     ));
                 }
                 if r.points < 2 {
-                    return Err(format!("path.log_range.points = {}: expected at least 2", r.points));
+                    return Err(format!(
+                        "path.log_range.points = {}: expected at least 2",
+                        r.points
+                    ));
                 }
             }
         }
@@ -501,10 +546,12 @@ impl Config {
         }
         match &s.psd {
             Some(PsdCfg::Uniform { d_max, .. }) | Some(PsdCfg::Beta { d_max, .. }) => d_max.0 / 2.0,
-            Some(PsdCfg::Lognormal { d50, sigma, d_max, .. }) => {
-                d_max.map_or(d50.0 * (4.0 * sigma).exp(), |d| d.0) / 2.0
+            Some(PsdCfg::Lognormal {
+                d50, sigma, d_max, ..
+            }) => d_max.map_or(d50.0 * (4.0 * sigma).exp(), |d| d.0) / 2.0,
+            Some(PsdCfg::Sieve { diameters, .. }) => {
+                diameters.iter().map(|d| d.0).fold(0.0, f64::max) / 2.0
             }
-            Some(PsdCfg::Sieve { diameters, .. }) => diameters.iter().map(|d| d.0).fold(0.0, f64::max) / 2.0,
             None => 0.0,
         }
     }
@@ -540,7 +587,10 @@ impl PsdCfg {
                 pos("d50", d50.0)?;
                 pos("sigma", *sigma)
             }
-            PsdCfg::Sieve { diameters, passing_percent } => {
+            PsdCfg::Sieve {
+                diameters,
+                passing_percent,
+            } => {
                 if diameters.len() < 2 || diameters.len() != passing_percent.len() {
                     return Err("sample.psd: a sieve curve needs ≥ 2 diameters and as many passing_percent values".into());
                 }
@@ -597,14 +647,25 @@ mod tests {
     #[test]
     fn bad_inputs_name_the_key() {
         let unknown = err(&QUICK.replace("net_stress", "net_strss"));
-        assert!(unknown.contains("bad.toml") && unknown.contains("net_strss") && unknown.contains("line"), "{unknown}");
+        assert!(
+            unknown.contains("bad.toml")
+                && unknown.contains("net_strss")
+                && unknown.contains("line"),
+            "{unknown}"
+        );
         let unit = err(&QUICK.replace("\"50kPa\"", "\"50 parsec\""));
-        assert!(unit.contains("50 parsec") && unit.contains("line"), "{unit}");
+        assert!(
+            unit.contains("50 parsec") && unit.contains("line"),
+            "{unit}"
+        );
         let negative = err(&QUICK.replace(
             "log_range = { from = \"1kPa\", to = \"100kPa\", points = 3 }",
             "suctions = [\"1kPa\", \"-5kPa\"]",
         ));
-        assert!(negative.contains("path.suctions[1]") && negative.contains("≥ 0"), "{negative}");
+        assert!(
+            negative.contains("path.suctions[1]") && negative.contains("≥ 0"),
+            "{negative}"
+        );
         let empty = err(&QUICK.replace(
             "log_range = { from = \"1kPa\", to = \"100kPa\", points = 3 }",
             "suctions = []",

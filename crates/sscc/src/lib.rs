@@ -2,11 +2,11 @@
 //! capillary DEM; configuration, protocols, outputs and the command line.
 
 pub mod commands;
-pub mod error;
-pub mod plot;
-pub mod units;
 pub mod config;
+pub mod error;
 pub mod output;
+pub mod plot;
 pub mod protocol;
 pub mod table_io;
 pub mod tables;
+pub mod units;

@@ -246,8 +246,20 @@ pub mod serde_units {
         };
     }
 
-    quantity!(Pressure, Dimension::Pressure, "kPa", 1e3, "A pressure in Pa (written in kPa).");
-    quantity!(Length, Dimension::Length, "mm", 1e-3, "A length in m (written in mm).");
+    quantity!(
+        Pressure,
+        Dimension::Pressure,
+        "kPa",
+        1e3,
+        "A pressure in Pa (written in kPa)."
+    );
+    quantity!(
+        Length,
+        Dimension::Length,
+        "mm",
+        1e-3,
+        "A length in m (written in mm)."
+    );
     quantity!(
         SurfaceTension,
         Dimension::SurfaceTension,

@@ -9,7 +9,10 @@ use sscc::protocol::execute;
 
 /// One analytic row: (filling angle °, suction kPa, S_r, σ_s kPa).
 fn reference(packing: &str) -> Vec<(f64, f64, f64, f64)> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../reference/regular-packings-toroidal.csv");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../reference/regular-packings-toroidal.csv"
+    );
     std::fs::read_to_string(path)
         .unwrap()
         .lines()
@@ -41,7 +44,10 @@ fn lattice(packing: LatticeKind, suctions: &str, model: &str) -> Vec<StateRecord
 }
 
 fn check_against_reference(packing: LatticeKind, name: &str, critical_kpa: f64) {
-    let mut rows: Vec<_> = reference(name).into_iter().filter(|r| r.1 > critical_kpa * 1.02).collect();
+    let mut rows: Vec<_> = reference(name)
+        .into_iter()
+        .filter(|r| r.1 > critical_kpa * 1.02)
+        .collect();
     rows.sort_by(|a, b| a.1.total_cmp(&b.1)); // a drying path applies suctions in ascending order
     assert!(rows.len() >= 10);
     let list: Vec<String> = rows.iter().map(|r| format!("{}", r.1)).collect();
@@ -53,11 +59,32 @@ fn check_against_reference(packing: LatticeKind, name: &str, critical_kpa: f64) 
         let e_sr = (s.saturation / r.2 - 1.0).abs();
         let e_ss = (s.suction_stress_kpa / r.3 - 1.0).abs();
         worst = (worst.0.max(e_sr), worst.1.max(e_ss));
-        assert!(e_sr < 5e-3, "{name} at {} kPa: Sr {} vs {}", r.1, s.saturation, r.2);
-        assert!(e_ss < 5e-3, "{name} at {} kPa: σs {} vs {}", r.1, s.suction_stress_kpa, r.3);
-        assert_eq!(s.mean_fusion_number, 0.0, "pendular state fused at {} kPa", r.1);
+        assert!(
+            e_sr < 5e-3,
+            "{name} at {} kPa: Sr {} vs {}",
+            r.1,
+            s.saturation,
+            r.2
+        );
+        assert!(
+            e_ss < 5e-3,
+            "{name} at {} kPa: σs {} vs {}",
+            r.1,
+            s.suction_stress_kpa,
+            r.3
+        );
+        assert_eq!(
+            s.mean_fusion_number, 0.0,
+            "pendular state fused at {} kPa",
+            r.1
+        );
     }
-    eprintln!("{name}: worst relative error Sr {:.2e}, σs {:.2e} over {} suctions", worst.0, worst.1, rows.len());
+    eprintln!(
+        "{name}: worst relative error Sr {:.2e}, σs {:.2e} over {} suctions",
+        worst.0,
+        worst.1,
+        rows.len()
+    );
 }
 
 #[test]
@@ -78,12 +105,32 @@ fn simple_cubic_jumps_at_45_degrees() {
     let (wet, dry) = (&s[0], &s[1]);
     assert_eq!(wet.mean_fusion_number, 8.0);
     assert_eq!(dry.mean_fusion_number, 0.0);
-    assert!((wet.bridges_per_particle - 6.0).abs() < 1e-12 && (dry.bridges_per_particle - 6.0).abs() < 1e-12);
-    assert!((wet.saturation - 1.0).abs() < 1e-12, "flooded Sr {}", wet.saturation);
-    assert!((dry.saturation - 0.1821).abs() < 0.01, "pendular Sr {} near 0.1821 at 45°", dry.saturation);
+    assert!(
+        (wet.bridges_per_particle - 6.0).abs() < 1e-12
+            && (dry.bridges_per_particle - 6.0).abs() < 1e-12
+    );
+    assert!(
+        (wet.saturation - 1.0).abs() < 1e-12,
+        "flooded Sr {}",
+        wet.saturation
+    );
+    assert!(
+        (dry.saturation - 0.1821).abs() < 0.01,
+        "pendular Sr {} near 0.1821 at 45°",
+        dry.saturation
+    );
     // σs just above the critical suction: 8.086 kPa at 45° (DESIGN §5); below it ≈ 1/9.
-    assert!((dry.suction_stress_kpa / 8.086 - 1.0).abs() < 0.02, "σs {}", dry.suction_stress_kpa);
-    assert!(wet.suction_stress_kpa < dry.suction_stress_kpa / 8.0, "no jump: {} vs {}", wet.suction_stress_kpa, dry.suction_stress_kpa);
+    assert!(
+        (dry.suction_stress_kpa / 8.086 - 1.0).abs() < 0.02,
+        "σs {}",
+        dry.suction_stress_kpa
+    );
+    assert!(
+        wet.suction_stress_kpa < dry.suction_stress_kpa / 8.0,
+        "no jump: {} vs {}",
+        wet.suction_stress_kpa,
+        dry.suction_stress_kpa
+    );
 }
 
 #[test]
@@ -95,8 +142,16 @@ fn fcc_jumps_at_30_degrees() {
     assert_eq!(s[1].mean_fusion_number, 0.0);
     assert!((s[0].bridges_per_particle - 12.0).abs() < 1e-12);
     assert!((s[0].saturation - 1.0).abs() < 1e-12);
-    assert!((s[1].saturation - 0.2430).abs() < 0.005, "Sr {} near 0.2430 at 30°", s[1].saturation);
-    assert!((s[1].suction_stress_kpa / 25.51 - 1.0).abs() < 0.01, "σs {}", s[1].suction_stress_kpa);
+    assert!(
+        (s[1].saturation - 0.2430).abs() < 0.005,
+        "Sr {} near 0.2430 at 30°",
+        s[1].saturation
+    );
+    assert!(
+        (s[1].suction_stress_kpa / 25.51 - 1.0).abs() < 0.01,
+        "σs {}",
+        s[1].suction_stress_kpa
+    );
     assert!(s[0].suction_stress_kpa < s[1].suction_stress_kpa / 8.0);
 }
 
@@ -107,9 +162,17 @@ fn young_laplace_lattice_is_close_to_toroidal() {
     let to = lattice(LatticeKind::SimpleCubic, "10,100,1000kPa", "toroidal");
     for (a, b) in yl.iter().zip(&to) {
         let rel = a.suction_stress_kpa / b.suction_stress_kpa - 1.0;
-        assert!((-0.01..0.08).contains(&rel), "at {} kPa YL/toroidal − 1 = {rel}", a.suction_kpa);
+        assert!(
+            (-0.01..0.08).contains(&rel),
+            "at {} kPa YL/toroidal − 1 = {rel}",
+            a.suction_kpa
+        );
     }
     // As Su → ∞, σs → πγ/(2R) = 11.435 kPa.
     let hi = lattice(LatticeKind::SimpleCubic, "50000kPa", "young-laplace");
-    assert!((hi[0].suction_stress_kpa / 11.435 - 1.0).abs() < 0.02, "σs {}", hi[0].suction_stress_kpa);
+    assert!(
+        (hi[0].suction_stress_kpa / 11.435 - 1.0).abs() < 0.02,
+        "σs {}",
+        hi[0].suction_stress_kpa
+    );
 }

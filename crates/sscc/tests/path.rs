@@ -28,7 +28,12 @@ fn small(direction: &str, control: &str, suctions: &str, particles: usize) -> St
 #[test]
 fn drying_and_wetting_differ_at_the_same_suction() {
     let dir = tempfile::tempdir().unwrap();
-    let text = small("drying-wetting", "frozen", r#""1 kPa", "10 kPa", "100 kPa""#, 250);
+    let text = small(
+        "drying-wetting",
+        "frozen",
+        r#""1 kPa", "10 kPa", "100 kPa""#,
+        250,
+    );
     let cfg = Config::parse(&text, "test").unwrap();
     let s = execute(&cfg, dir.path(), "test").unwrap().states;
     assert_eq!(s.len(), 5);
@@ -44,18 +49,28 @@ fn drying_and_wetting_differ_at_the_same_suction() {
         dry.bridges_per_particle,
         wet.bridges_per_particle
     );
-    assert!(dry.saturation > wet.saturation, "Sr drying {} vs wetting {}", dry.saturation, wet.saturation);
+    assert!(
+        dry.saturation > wet.saturation,
+        "Sr drying {} vs wetting {}",
+        dry.saturation,
+        wet.saturation
+    );
     // Bridges at contact never break on frozen geometry: Ke on wetting ≥ the contacts'.
     assert!(wet.bridges_per_particle >= wet.coordination_number - 1e-9);
     // Suction stress grows with suction on the drying branch of this pendular range.
-    assert!(s[1].suction_stress_kpa > 0.0 && s[2].suction_stress_kpa > s[1].suction_stress_kpa * 0.5);
+    assert!(
+        s[1].suction_stress_kpa > 0.0 && s[2].suction_stress_kpa > s[1].suction_stress_kpa * 0.5
+    );
 }
 
 #[test]
 fn an_interrupted_run_keeps_its_finished_states() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("run.toml");
-    let suctions = (1..=12).map(|k| format!("\"{k} kPa\"")).collect::<Vec<_>>().join(", ");
+    let suctions = (1..=12)
+        .map(|k| format!("\"{k} kPa\""))
+        .collect::<Vec<_>>()
+        .join(", ");
     std::fs::write(&cfg, small("drying", "net-stress", &suctions, 300)).unwrap();
     let out = dir.path().join("out");
     let mut child = Command::new(env!("CARGO_BIN_EXE_sscc"))
@@ -67,7 +82,9 @@ fn an_interrupted_run_keeps_its_finished_states() {
     let csv = out.join("states.csv");
     let start = Instant::now();
     let rows = loop {
-        let n = std::fs::read_to_string(&csv).map(|t| t.lines().count()).unwrap_or(0);
+        let n = std::fs::read_to_string(&csv)
+            .map(|t| t.lines().count())
+            .unwrap_or(0);
         if n >= 3 || start.elapsed() > Duration::from_secs(300) {
             break n;
         }
@@ -84,7 +101,11 @@ fn an_interrupted_run_keeps_its_finished_states() {
     let headers = reader.headers().unwrap().clone();
     assert_eq!(&headers[0], "state");
     let records: Vec<csv::StringRecord> = reader.records().map(|r| r.unwrap()).collect();
-    assert!(records.len() >= 2 && records.len() < 12, "{} rows", records.len());
+    assert!(
+        records.len() >= 2 && records.len() < 12,
+        "{} rows",
+        records.len()
+    );
     for r in &records {
         assert_eq!(r.len(), headers.len());
     }

@@ -3,8 +3,8 @@
 
 use crate::commands::run::{check_out, report};
 use crate::config::{
-    BridgeCfg, Config, Direction, EquilibriumCfg, LatticeCfg, LatticeKind, MaterialCfg, OutputCfg, PathCfg,
-    PathControl, SampleCfg,
+    BridgeCfg, Config, Direction, EquilibriumCfg, LatticeCfg, LatticeKind, MaterialCfg, OutputCfg,
+    PathCfg, PathControl, SampleCfg,
 };
 use crate::input_error;
 use crate::protocol::execute;
@@ -50,26 +50,42 @@ impl Args {
     /// The equivalent experiment: the lattice, the suctions as a drying path on frozen
     /// geometry (M_sat at the lowest suction).
     pub fn config(&self) -> Result<Config> {
-        let radius = parse_quantity(&self.radius, Dimension::Length).map_err(|e| input_error!("--radius: {e}"))?;
-        let suctions =
-            parse_list(&self.suctions, Dimension::Pressure).map_err(|e| input_error!("--suctions: {e}"))?;
+        let radius = parse_quantity(&self.radius, Dimension::Length)
+            .map_err(|e| input_error!("--radius: {e}"))?;
+        let suctions = parse_list(&self.suctions, Dimension::Pressure)
+            .map_err(|e| input_error!("--suctions: {e}"))?;
         let gamma = parse_quantity(&self.surface_tension, Dimension::SurfaceTension)
             .map_err(|e| input_error!("--surface-tension: {e}"))?;
-        let theta =
-            parse_quantity(&self.contact_angle, Dimension::Angle).map_err(|e| input_error!("--contact-angle: {e}"))?;
+        let theta = parse_quantity(&self.contact_angle, Dimension::Angle)
+            .map_err(|e| input_error!("--contact-angle: {e}"))?;
         let cfg = Config {
-            name: Some(format!("{:?} lattice, R = {} mm", self.packing, radius * 1e3)),
+            name: Some(format!(
+                "{:?} lattice, R = {} mm",
+                self.packing,
+                radius * 1e3
+            )),
             sample: SampleCfg {
                 particles: None,
                 psd: None,
-                lattice: Some(LatticeCfg { kind: self.packing, radius: Length(radius), cells: self.cells }),
+                lattice: Some(LatticeCfg {
+                    kind: self.packing,
+                    radius: Length(radius),
+                    cells: self.cells,
+                }),
                 packing: None,
                 net_stress: Pressure(0.0),
                 compaction_friction: Angle(0.0),
                 seed: 0,
             },
-            material: MaterialCfg { surface_tension: SurfaceTension(gamma), contact_angle: Some(Angle(theta)), ..MaterialCfg::default() },
-            bridge: BridgeCfg { model: self.model, fusion: self.fusion },
+            material: MaterialCfg {
+                surface_tension: SurfaceTension(gamma),
+                contact_angle: Some(Angle(theta)),
+                ..MaterialCfg::default()
+            },
+            bridge: BridgeCfg {
+                model: self.model,
+                fusion: self.fusion,
+            },
             path: PathCfg {
                 suctions: Some(suctions.into_iter().map(Pressure).collect()),
                 log_range: None,

@@ -42,9 +42,15 @@ pub fn run(args: Args) -> Result<()> {
 /// Run the embedded default experiment into `./sscc-out/`.
 pub fn run_default() -> Result<()> {
     let cfg = Config::parse(DEFAULT_CONFIG, "examples/quick.toml (embedded)")?;
-    eprintln!("sscc: running the embedded default experiment (examples/quick.toml) into ./sscc-out/");
+    eprintln!(
+        "sscc: running the embedded default experiment (examples/quick.toml) into ./sscc-out/"
+    );
     eprintln!("      `sscc help` lists the commands; `sscc run FILE.toml` runs your own.");
-    let outcome = execute(&cfg, Path::new("sscc-out"), "examples/quick.toml (embedded)")?;
+    let outcome = execute(
+        &cfg,
+        Path::new("sscc-out"),
+        "examples/quick.toml (embedded)",
+    )?;
     report(&outcome);
     Ok(())
 }
@@ -52,7 +58,11 @@ pub fn run_default() -> Result<()> {
 /// Print where the results are and the fitted hyperbolic SSCC.
 pub fn report(outcome: &RunOutcome) {
     let out = outcome.out.display();
-    println!("{} states in {:.1} s; results in {out}/", outcome.states.len(), outcome.wall_seconds);
+    println!(
+        "{} states in {:.1} s; results in {out}/",
+        outcome.states.len(),
+        outcome.wall_seconds
+    );
     println!("  {out}/states.csv      one row per equilibrium state (units in the column names)");
     println!("  {out}/summary.json    run record, states and the fitted SSCC");
     println!("  {out}/swcc.png, sscc.png, micro.png (and .svg)");
@@ -69,14 +79,19 @@ pub fn report(outcome: &RunOutcome) {
     }
     let capped = outcome.states.iter().filter(|s| !s.converged).count();
     if capped > 0 {
-        println!("warning: {capped} state(s) reached the step cap before equilibrium (column `converged`)");
+        println!(
+            "warning: {capped} state(s) reached the step cap before equilibrium (column `converged`)"
+        );
     }
 }
 
 /// Reject an output path that exists as a file.
 pub fn check_out(out: &Path) -> Result<()> {
     if out.is_file() {
-        return Err(input_error!("--out {}: is a file, expected a folder", out.display()));
+        return Err(input_error!(
+            "--out {}: is a file, expected a folder",
+            out.display()
+        ));
     }
     Ok(())
 }

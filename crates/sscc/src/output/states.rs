@@ -72,8 +72,14 @@ impl StatesWriter {
     /// Create `dir/states.csv`.
     pub fn create(dir: &Path, plots: bool) -> Result<Self> {
         let path = dir.join("states.csv");
-        let csv = csv::Writer::from_path(&path).with_context(|| format!("creating {}", path.display()))?;
-        Ok(StatesWriter { dir: dir.to_path_buf(), csv, rows: Vec::new(), plots })
+        let csv = csv::Writer::from_path(&path)
+            .with_context(|| format!("creating {}", path.display()))?;
+        Ok(StatesWriter {
+            dir: dir.to_path_buf(),
+            csv,
+            rows: Vec::new(),
+            plots,
+        })
     }
 
     /// Append one state, flush it to disk and refresh the plots.
@@ -96,8 +102,12 @@ impl StatesWriter {
         ["drying", "wetting"]
             .iter()
             .filter_map(|dir| {
-                let pts: Vec<(f64, f64)> =
-                    self.rows.iter().filter(|r| r.direction == *dir).map(|r| (r.suction_kpa, y(r))).collect();
+                let pts: Vec<(f64, f64)> = self
+                    .rows
+                    .iter()
+                    .filter(|r| r.direction == *dir)
+                    .map(|r| (r.suction_kpa, y(r)))
+                    .collect();
                 (!pts.is_empty()).then(|| Series::new(*dir, pts, style))
             })
             .collect()
@@ -111,9 +121,17 @@ impl StatesWriter {
         let mut sscc = Figure::new("SSCC", su, "Suction stress σs (kPa)").log_x();
         sscc.series = self.series(|r| r.suction_stress_kpa, Style::LinePoints);
         sscc.save(&self.dir.join("sscc"))?;
-        let mut micro = Figure::new("Bridges per particle Ke and mean fusion number Me", su, "Ke, Me (-)").log_x();
+        let mut micro = Figure::new(
+            "Bridges per particle Ke and mean fusion number Me",
+            su,
+            "Ke, Me (-)",
+        )
+        .log_x();
         for (name, f) in [
-            ("Ke", (|r: &StateRecord| r.bridges_per_particle) as fn(&StateRecord) -> f64),
+            (
+                "Ke",
+                (|r: &StateRecord| r.bridges_per_particle) as fn(&StateRecord) -> f64,
+            ),
             ("Me", |r: &StateRecord| r.mean_fusion_number),
         ] {
             for mut s in self.series(f, Style::LinePoints) {

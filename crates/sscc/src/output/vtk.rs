@@ -24,8 +24,17 @@ pub struct BridgeSegment {
     pub fusion: u32,
 }
 
-fn data_array<T: std::fmt::Display>(out: &mut String, name: &str, kind: &str, comps: usize, values: impl Iterator<Item = T>) {
-    let _ = write!(out, "<DataArray type=\"{kind}\" Name=\"{name}\" NumberOfComponents=\"{comps}\" format=\"ascii\">");
+fn data_array<T: std::fmt::Display>(
+    out: &mut String,
+    name: &str,
+    kind: &str,
+    comps: usize,
+    values: impl Iterator<Item = T>,
+) {
+    let _ = write!(
+        out,
+        "<DataArray type=\"{kind}\" Name=\"{name}\" NumberOfComponents=\"{comps}\" format=\"ascii\">"
+    );
     for v in values {
         let _ = write!(out, "{v} ");
     }
@@ -37,9 +46,20 @@ fn polydata(points: &[DVec3], verts: bool, lines: bool, arrays: &str, cell_data:
     let mut s = String::with_capacity(64 * n + arrays.len() + 512);
     s.push_str("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" byte_order=\"LittleEndian\">\n<PolyData>\n");
     let (nv, nl) = (if verts { n } else { 0 }, if lines { n / 2 } else { 0 });
-    let _ = writeln!(s, "<Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{nv}\" NumberOfLines=\"{nl}\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">");
+    let _ = writeln!(
+        s,
+        "<Piece NumberOfPoints=\"{n}\" NumberOfVerts=\"{nv}\" NumberOfLines=\"{nl}\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">"
+    );
     s.push_str("<Points>\n");
-    data_array(&mut s, "Points", "Float64", 3, points.iter().map(|p| format!("{:e} {:e} {:e}", p.x, p.y, p.z)));
+    data_array(
+        &mut s,
+        "Points",
+        "Float64",
+        3,
+        points
+            .iter()
+            .map(|p| format!("{:e} {:e} {:e}", p.x, p.y, p.z)),
+    );
     s.push_str("</Points>\n");
     if cell_data {
         s.push_str("<CellData>\n");
@@ -47,7 +67,11 @@ fn polydata(points: &[DVec3], verts: bool, lines: bool, arrays: &str, cell_data:
         s.push_str("<PointData>\n");
     }
     s.push_str(arrays);
-    s.push_str(if cell_data { "</CellData>\n" } else { "</PointData>\n" });
+    s.push_str(if cell_data {
+        "</CellData>\n"
+    } else {
+        "</PointData>\n"
+    });
     if verts {
         s.push_str("<Verts>\n");
         data_array(&mut s, "connectivity", "Int64", 1, 0..n);
@@ -65,9 +89,20 @@ fn polydata(points: &[DVec3], verts: bool, lines: bool, arrays: &str, cell_data:
 }
 
 /// Write particles as vertices with `radius` (m) and `coordination` point data.
-pub fn write_particles(path: &Path, positions: &[DVec3], radii: &[f64], coordination: &[u32]) -> Result<()> {
+pub fn write_particles(
+    path: &Path,
+    positions: &[DVec3],
+    radii: &[f64],
+    coordination: &[u32],
+) -> Result<()> {
     let mut arrays = String::new();
-    data_array(&mut arrays, "radius", "Float64", 1, radii.iter().map(|r| format!("{r:e}")));
+    data_array(
+        &mut arrays,
+        "radius",
+        "Float64",
+        1,
+        radii.iter().map(|r| format!("{r:e}")),
+    );
     data_array(&mut arrays, "coordination", "Int32", 1, coordination.iter());
     std::fs::write(path, polydata(positions, true, false, &arrays, false))
         .with_context(|| format!("writing {}", path.display()))
@@ -77,9 +112,27 @@ pub fn write_particles(path: &Path, positions: &[DVec3], radii: &[f64], coordina
 pub fn write_bridges(path: &Path, bridges: &[BridgeSegment]) -> Result<()> {
     let points: Vec<DVec3> = bridges.iter().flat_map(|b| [b.a, b.b]).collect();
     let mut arrays = String::new();
-    data_array(&mut arrays, "force_n", "Float64", 1, bridges.iter().map(|b| format!("{:e}", b.force)));
-    data_array(&mut arrays, "volume_m3", "Float64", 1, bridges.iter().map(|b| format!("{:e}", b.volume)));
-    data_array(&mut arrays, "fusion_number", "Int32", 1, bridges.iter().map(|b| b.fusion));
+    data_array(
+        &mut arrays,
+        "force_n",
+        "Float64",
+        1,
+        bridges.iter().map(|b| format!("{:e}", b.force)),
+    );
+    data_array(
+        &mut arrays,
+        "volume_m3",
+        "Float64",
+        1,
+        bridges.iter().map(|b| format!("{:e}", b.volume)),
+    );
+    data_array(
+        &mut arrays,
+        "fusion_number",
+        "Int32",
+        1,
+        bridges.iter().map(|b| b.fusion),
+    );
     std::fs::write(path, polydata(&points, false, true, &arrays, true))
         .with_context(|| format!("writing {}", path.display()))
 }
@@ -95,7 +148,10 @@ pub struct PvdSeries {
 impl PvdSeries {
     /// A new, empty series written at `path`.
     pub fn new(path: PathBuf) -> Self {
-        PvdSeries { path, entries: Vec::new() }
+        PvdSeries {
+            path,
+            entries: Vec::new(),
+        }
     }
 
     /// Add `file` (relative to the .pvd) at `time` and rewrite the collection.
@@ -105,7 +161,10 @@ impl PvdSeries {
             "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n<Collection>\n",
         );
         for (t, f) in &self.entries {
-            let _ = writeln!(s, "<DataSet timestep=\"{t}\" group=\"\" part=\"0\" file=\"{f}\"/>");
+            let _ = writeln!(
+                s,
+                "<DataSet timestep=\"{t}\" group=\"\" part=\"0\" file=\"{f}\"/>"
+            );
         }
         s.push_str("</Collection>\n</VTKFile>\n");
         std::fs::write(&self.path, s).with_context(|| format!("writing {}", self.path.display()))
@@ -125,7 +184,13 @@ mod tests {
         assert!(text.contains("NumberOfPoints=\"2\" NumberOfVerts=\"2\""));
         assert!(text.contains("Name=\"radius\""));
         let b = dir.path().join("b.vtp");
-        let seg = BridgeSegment { a: DVec3::ZERO, b: DVec3::X, force: 1e-6, volume: 1e-15, fusion: 2 };
+        let seg = BridgeSegment {
+            a: DVec3::ZERO,
+            b: DVec3::X,
+            force: 1e-6,
+            volume: 1e-15,
+            fusion: 2,
+        };
         write_bridges(&b, &[seg, seg]).unwrap();
         let text = std::fs::read_to_string(&b).unwrap();
         assert!(text.contains("NumberOfPoints=\"4\"") && text.contains("NumberOfLines=\"2\""));

@@ -76,7 +76,9 @@ pub struct RunOutcome {
 /// Set the worker thread count (0: all cores) and return the count in use.
 pub fn init_threads(threads: usize) -> usize {
     // Building the global pool twice (tests, repeated runs) is harmless: keep the first.
-    let _ = rayon::ThreadPoolBuilder::new().num_threads(threads).build_global();
+    let _ = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build_global();
     rayon::current_num_threads()
 }
 
@@ -85,12 +87,21 @@ pub fn execute(cfg: &Config, out: &Path, source: &str) -> Result<RunOutcome> {
     let start = Instant::now();
     let threads = init_threads(cfg.output.threads);
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    let info = RunInfo { version: env!("CARGO_PKG_VERSION"), seed: cfg.sample.seed, threads, source: source.to_string() };
-    let resolved = toml::to_string_pretty(&Resolved { run: &info, config: cfg })?;
+    let info = RunInfo {
+        version: env!("CARGO_PKG_VERSION"),
+        seed: cfg.sample.seed,
+        threads,
+        source: source.to_string(),
+    };
+    let resolved = toml::to_string_pretty(&Resolved {
+        run: &info,
+        config: cfg,
+    })?;
     std::fs::write(out.join("config.toml"), resolved).context("writing config.toml")?;
 
     let mut sim = sample::prepare(cfg)?;
-    std::fs::write(out.join("packing.txt"), sim.packing().to_yade_text()).context("writing packing.txt")?;
+    std::fs::write(out.join("packing.txt"), sim.packing().to_yade_text())
+        .context("writing packing.txt")?;
     let table = Arc::new(sample::bridge_table(cfg, &sim)?);
 
     let vtk_dir = out.join("vtk");
@@ -118,15 +129,42 @@ pub fn execute(cfg: &Config, out: &Path, source: &str) -> Result<RunOutcome> {
             row.bridges_per_particle,
             row.mean_fusion_number,
             row.steps,
-            if row.converged { "" } else { " (step cap reached: not in equilibrium)" }
+            if row.converged {
+                ""
+            } else {
+                " (step cap reached: not in equilibrium)"
+            }
         );
         writer.push(row)?;
-        write_summary(out, &info, cfg, particles, planned, writer.rows(), None, start)
+        write_summary(
+            out,
+            &info,
+            cfg,
+            particles,
+            planned,
+            writer.rows(),
+            None,
+            start,
+        )
     });
     let fit = fit_hyperbolic(writer.rows());
-    write_summary(out, &info, cfg, particles, planned, writer.rows(), fit.as_ref(), start)?;
+    write_summary(
+        out,
+        &info,
+        cfg,
+        particles,
+        planned,
+        writer.rows(),
+        fit.as_ref(),
+        start,
+    )?;
     result?;
-    Ok(RunOutcome { states: writer.rows().to_vec(), fit, out: out.to_path_buf(), wall_seconds: start.elapsed().as_secs_f64() })
+    Ok(RunOutcome {
+        states: writer.rows().to_vec(),
+        fit,
+        out: out.to_path_buf(),
+        wall_seconds: start.elapsed().as_secs_f64(),
+    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -158,7 +196,9 @@ fn write_summary(
 fn fit_hyperbolic(rows: &[StateRecord]) -> Option<HyperbolicFit> {
     let (x, y): (Vec<f64>, Vec<f64>) = rows
         .iter()
-        .filter(|r| r.direction == "drying" && r.suction_kpa > 0.0 && r.suction_stress_kpa.is_finite())
+        .filter(|r| {
+            r.direction == "drying" && r.suction_kpa > 0.0 && r.suction_stress_kpa.is_finite()
+        })
         .map(|r| (r.suction_kpa, r.suction_stress_kpa))
         .unzip();
     if x.len() < 3 {
@@ -166,7 +206,12 @@ fn fit_hyperbolic(rows: &[StateRecord]) -> Option<HyperbolicFit> {
     }
     let fit = models::fit(&models::Hyperbolic::new(1.0, 0.1), &x, &y, None).ok()?;
     let se = |j: usize| fit.std_errors[j].unwrap_or(f64::NAN);
-    Some(HyperbolicFit { a: fit.model.a, b_per_kpa: fit.model.b_per_kpa, std_errors: [se(0), se(1)], r2: fit.r2 })
+    Some(HyperbolicFit {
+        a: fit.model.a,
+        b_per_kpa: fit.model.b_per_kpa,
+        std_errors: [se(0), se(1)],
+        r2: fit.r2,
+    })
 }
 
 /// Write the particle and bridge snapshots of state `k`.
@@ -177,7 +222,13 @@ fn snapshot(sim: &Simulation, dir: &Path, k: usize) -> Result<()> {
         .iter()
         .map(|b| {
             let a = pos[b.i as usize];
-            BridgeSegment { a, b: a + b.normal * b.branch_length, force: b.force, volume: b.volume, fusion: b.fusion }
+            BridgeSegment {
+                a,
+                b: a + b.normal * b.branch_length,
+                force: b.force,
+                volume: b.volume,
+                fusion: b.fusion,
+            }
         })
         .collect();
     let mut coordination = vec![0u32; sim.len()];
@@ -185,6 +236,11 @@ fn snapshot(sim: &Simulation, dir: &Path, k: usize) -> Result<()> {
         coordination[c.i as usize] += 1;
         coordination[c.j as usize] += 1;
     }
-    write_particles(&dir.join(format!("particles_{k:04}.vtp")), pos, sim.radii(), &coordination)?;
+    write_particles(
+        &dir.join(format!("particles_{k:04}.vtp")),
+        pos,
+        sim.radii(),
+        &coordination,
+    )?;
     write_bridges(&dir.join(format!("bridges_{k:04}.vtp")), &bridges)
 }

@@ -47,7 +47,14 @@ fn fusion_sum(bridges: &[BridgeRecord]) -> f64 {
 }
 
 /// Measure the current state of `sim` at suction `su` (Pa) as a row of `states.csv`.
-pub fn measure(sim: &Simulation, state: usize, ps: PathState, m_sat: f64, steps: u64, converged: bool) -> StateRecord {
+pub fn measure(
+    sim: &Simulation,
+    state: usize,
+    ps: PathState,
+    m_sat: f64,
+    steps: u64,
+    converged: bool,
+) -> StateRecord {
     let bridges = sim.bridges();
     let n = sim.len().max(1) as f64;
     let nb = bridges.len();
@@ -58,7 +65,8 @@ pub fn measure(sim: &Simulation, state: usize, ps: PathState, m_sat: f64, steps:
     let cap = stress.capillary;
     let sigma_s = (cap.x_axis.x + cap.y_axis.y + cap.z_axis.z) / 3.0;
     let net = (stress.net.x_axis.x + stress.net.y_axis.y + stress.net.z_axis.z) / 3.0;
-    let contact = (stress.contact.x_axis.x + stress.contact.y_axis.y + stress.contact.z_axis.z) / 3.0;
+    let contact =
+        (stress.contact.x_axis.x + stress.contact.y_axis.y + stress.contact.z_axis.z) / 3.0;
     let kpa = 1e-3;
     StateRecord {
         state,
@@ -66,9 +74,17 @@ pub fn measure(sim: &Simulation, state: usize, ps: PathState, m_sat: f64, steps:
         suction_kpa: ps.suction * kpa,
         saturation: if void > 0.0 { vw / void } else { 0.0 },
         suction_stress_kpa: sigma_s * kpa,
-        chi: if ps.suction > 0.0 { sigma_s / ps.suction } else { f64::NAN },
+        chi: if ps.suction > 0.0 {
+            sigma_s / ps.suction
+        } else {
+            f64::NAN
+        },
         bridges_per_particle: 2.0 * nb as f64 / n,
-        mean_fusion_number: if nb > 0 { fusion_sum(&bridges) / nb as f64 } else { 0.0 },
+        mean_fusion_number: if nb > 0 {
+            fusion_sum(&bridges) / nb as f64
+        } else {
+            0.0
+        },
         coordination_number: sim.coordination_number(),
         porosity: sim.porosity(),
         net_stress_kpa: net * kpa,
@@ -90,9 +106,17 @@ pub fn measure(sim: &Simulation, state: usize, ps: PathState, m_sat: f64, steps:
 
 /// Σm in the saturated regime: the bridges of the prepared packing at the path's lowest
 /// suction with every pair within its rupture gap bridged, on frozen geometry.
-pub fn saturated_fusion_sum(sim: &Simulation, settings: &CapillarySettings, lowest: f64) -> Result<f64> {
+pub fn saturated_fusion_sum(
+    sim: &Simulation,
+    settings: &CapillarySettings,
+    lowest: f64,
+) -> Result<f64> {
     let mut probe = Simulation::new(sim.packing(), *sim.material(), *sim.params())?;
-    probe.set_capillary(Some(CapillarySettings { suction: lowest, form_within_rupture: true, ..settings.clone() }));
+    probe.set_capillary(Some(CapillarySettings {
+        suction: lowest,
+        form_within_rupture: true,
+        ..settings.clone()
+    }));
     probe.update_interactions();
     Ok(fusion_sum(&probe.bridges()))
 }
@@ -142,10 +166,11 @@ pub fn run_path(
             }
             Some(control) => {
                 let bar = state_bar(k, path.len(), ps.suction, cfg.equilibrium.max_steps as u64);
-                let rep = sim.run_to_equilibrium(control, &eq, cfg.equilibrium.max_steps as u64, |p| {
-                    bar.set_position(p.steps);
-                    bar.set_message(format!("unbalanced {:.1e}", p.unbalanced));
-                });
+                let rep =
+                    sim.run_to_equilibrium(control, &eq, cfg.equilibrium.max_steps as u64, |p| {
+                        bar.set_position(p.steps);
+                        bar.set_message(format!("unbalanced {:.1e}", p.unbalanced));
+                    });
                 bar.finish_and_clear();
                 (rep.steps, rep.converged)
             }

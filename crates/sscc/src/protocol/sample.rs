@@ -5,8 +5,8 @@
 use crate::config::{Config, LatticeKind, PsdCfg};
 use crate::input_error;
 use anyhow::{Context, Result};
-use dem::psd::Psd;
 use dem::generate::CompressSpec;
+use dem::psd::Psd;
 use dem::{Equilibrium, Material, Packing, SimParams, Simulation};
 use indicatif::{ProgressBar, ProgressStyle};
 use rand::SeedableRng;
@@ -18,13 +18,36 @@ const LOOSE_FRACTION: f64 = 0.25;
 /// The dem size distribution of a configured one (SI diameters).
 pub fn psd(cfg: &PsdCfg) -> Psd {
     match cfg {
-        PsdCfg::Uniform { d_min, d_max } => Psd::Uniform { d_min: d_min.0, d_max: d_max.0 },
-        PsdCfg::Lognormal { d50, sigma, d_min, d_max } => {
-            Psd::Lognormal { median: d50.0, sigma: *sigma, d_min: d_min.map(|d| d.0), d_max: d_max.map(|d| d.0) }
-        }
-        PsdCfg::Beta { d_min, d_max, a, b } => Psd::Beta { d_min: d_min.0, d_max: d_max.0, a: *a, b: *b },
-        PsdCfg::Sieve { diameters, passing_percent } => Psd::Sieve {
-            points: diameters.iter().zip(passing_percent).map(|(d, p)| (d.0, p / 100.0)).collect(),
+        PsdCfg::Uniform { d_min, d_max } => Psd::Uniform {
+            d_min: d_min.0,
+            d_max: d_max.0,
+        },
+        PsdCfg::Lognormal {
+            d50,
+            sigma,
+            d_min,
+            d_max,
+        } => Psd::Lognormal {
+            median: d50.0,
+            sigma: *sigma,
+            d_min: d_min.map(|d| d.0),
+            d_max: d_max.map(|d| d.0),
+        },
+        PsdCfg::Beta { d_min, d_max, a, b } => Psd::Beta {
+            d_min: d_min.0,
+            d_max: d_max.0,
+            a: *a,
+            b: *b,
+        },
+        PsdCfg::Sieve {
+            diameters,
+            passing_percent,
+        } => Psd::Sieve {
+            points: diameters
+                .iter()
+                .zip(passing_percent)
+                .map(|(d, p)| (d.0, p / 100.0))
+                .collect(),
         },
     }
 }
@@ -44,7 +67,10 @@ pub fn material(cfg: &Config) -> Material {
 /// Build the simulation of the configured sample, compressed to its net stress.
 pub fn prepare(cfg: &Config) -> Result<Simulation> {
     let s = &cfg.sample;
-    let params = SimParams { density_scaling: true, ..SimParams::default() };
+    let params = SimParams {
+        density_scaling: true,
+        ..SimParams::default()
+    };
     let material = material(cfg);
     if let Some(l) = &s.lattice {
         let packing = match l.kind {
@@ -54,8 +80,10 @@ pub fn prepare(cfg: &Config) -> Result<Simulation> {
         return Ok(Simulation::new(packing, material, params)?);
     }
     let packing = if let Some(file) = &s.packing {
-        let text = std::fs::read_to_string(file).map_err(|e| input_error!("sample.packing = {file:?}: {e}"))?;
-        Packing::read_yade_text(&text).map_err(|e| input_error!("sample.packing = {file:?}: {e}"))?
+        let text = std::fs::read_to_string(file)
+            .map_err(|e| input_error!("sample.packing = {file:?}: {e}"))?;
+        Packing::read_yade_text(&text)
+            .map_err(|e| input_error!("sample.packing = {file:?}: {e}"))?
     } else {
         let psd = psd(s.psd.as_ref().context("sample.psd")?);
         let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
@@ -66,7 +94,8 @@ pub fn prepare(cfg: &Config) -> Result<Simulation> {
             .map(|d| d / 2.0)
             .collect();
         let cell = dem::generate::cubic_cell(&radii, LOOSE_FRACTION);
-        dem::generate::random_loose(&radii, cell, s.seed).map_err(|e| input_error!("[sample]: {e}"))?
+        dem::generate::random_loose(&radii, cell, s.seed)
+            .map_err(|e| input_error!("[sample]: {e}"))?
     };
     let spec = CompressSpec {
         stress: s.net_stress.0,
@@ -87,7 +116,12 @@ pub fn prepare(cfg: &Config) -> Result<Simulation> {
     let (sim, report) = dem::generate::compress(packing, material, params, &spec, |phase, p| {
         bar.set_prefix(format!("preparing: {}", phases[phase.min(1)]));
         bar.set_position(p.steps);
-        bar.set_message(format!("σ = {:.2} kPa, n = {:.4}, unbalanced {:.1e}", p.mean_stress / 1e3, p.porosity, p.unbalanced));
+        bar.set_message(format!(
+            "σ = {:.2} kPa, n = {:.4}, unbalanced {:.1e}",
+            p.mean_stress / 1e3,
+            p.porosity,
+            p.unbalanced
+        ));
     })
     .map_err(|e| input_error!("[sample]: {e}"))?;
     bar.finish_and_clear();
@@ -97,7 +131,11 @@ pub fn prepare(cfg: &Config) -> Result<Simulation> {
         sim.porosity(),
         report.friction.stress.mean_net() / 1e3,
         report.steps(),
-        if report.converged() { "" } else { " (step cap reached before equilibrium)" }
+        if report.converged() {
+            ""
+        } else {
+            " (step cap reached before equilibrium)"
+        }
     );
     Ok(sim)
 }
@@ -105,9 +143,16 @@ pub fn prepare(cfg: &Config) -> Result<Simulation> {
 /// The bridge table covering the sample's radius ratios and the path's suctions.
 pub fn bridge_table(cfg: &Config, sim: &Simulation) -> Result<bridge::Table> {
     let radii = sim.radii();
-    let (rmin, rmax) = radii.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &r| (lo.min(r), hi.max(r)));
+    let (rmin, rmax) = radii.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &r| {
+        (lo.min(r), hi.max(r))
+    });
     let su_max = cfg.path.suctions().into_iter().fold(0.0, f64::max);
     let u_star_max = (su_max * rmax / cfg.material.surface_tension.0).max(1.0) * 1.01;
-    let spec = bridge::TableSpec::new(cfg.bridge.model, cfg.material.theta(), (rmax / rmin).max(1.0) * 1.0001, u_star_max);
+    let spec = bridge::TableSpec::new(
+        cfg.bridge.model,
+        cfg.material.theta(),
+        (rmax / rmin).max(1.0) * 1.0001,
+        u_star_max,
+    );
     crate::tables::load_or_build(&spec, None)
 }
