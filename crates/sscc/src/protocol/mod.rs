@@ -112,7 +112,14 @@ pub fn execute(cfg: &Config, out: &Path, source: &str) -> Result<RunOutcome> {
     let mut bridges_pvd = PvdSeries::new(out.join("bridges.pvd"));
     let mut writer = StatesWriter::create(out, cfg.output.plots)?;
     let planned = path::states(cfg).len();
-    let particles = sim.len();
+    let summary = SummaryWriter {
+        path: out.join("summary.json"),
+        run: &info,
+        cfg,
+        particles: sim.len(),
+        planned,
+        start,
+    };
     let result = path::run_path(&mut sim, cfg, table, |sim, row| {
         if cfg.output.vtk {
             let k = row.state;
@@ -136,28 +143,10 @@ pub fn execute(cfg: &Config, out: &Path, source: &str) -> Result<RunOutcome> {
             }
         );
         writer.push(row)?;
-        write_summary(
-            out,
-            &info,
-            cfg,
-            particles,
-            planned,
-            writer.rows(),
-            None,
-            start,
-        )
+        summary.write(writer.rows(), None)
     });
     let fit = fit_hyperbolic(writer.rows());
-    write_summary(
-        out,
-        &info,
-        cfg,
-        particles,
-        planned,
-        writer.rows(),
-        fit.as_ref(),
-        start,
-    )?;
+    summary.write(writer.rows(), fit.as_ref())?;
     result?;
     Ok(RunOutcome {
         states: writer.rows().to_vec(),
@@ -167,29 +156,32 @@ pub fn execute(cfg: &Config, out: &Path, source: &str) -> Result<RunOutcome> {
     })
 }
 
-#[allow(clippy::too_many_arguments)]
-fn write_summary(
-    out: &Path,
-    run: &RunInfo,
-    cfg: &Config,
+/// Rewrites `summary.json` with the states so far (after every state, and at the end
+/// with the fit).
+struct SummaryWriter<'a> {
+    path: PathBuf,
+    run: &'a RunInfo,
+    cfg: &'a Config,
     particles: usize,
     planned: usize,
-    states: &[StateRecord],
-    fit: Option<&HyperbolicFit>,
     start: Instant,
-) -> Result<()> {
-    let summary = Summary {
-        run,
-        name: cfg.name.as_deref(),
-        particles,
-        states_done: states.len(),
-        states_planned: planned,
-        all_converged: states.iter().all(|s| s.converged),
-        wall_seconds: start.elapsed().as_secs_f64(),
-        fit_hyperbolic: fit,
-        states,
-    };
-    write_json(&out.join("summary.json"), &summary)
+}
+
+impl SummaryWriter<'_> {
+    fn write(&self, states: &[StateRecord], fit: Option<&HyperbolicFit>) -> Result<()> {
+        let summary = Summary {
+            run: self.run,
+            name: self.cfg.name.as_deref(),
+            particles: self.particles,
+            states_done: states.len(),
+            states_planned: self.planned,
+            all_converged: states.iter().all(|s| s.converged),
+            wall_seconds: self.start.elapsed().as_secs_f64(),
+            fit_hyperbolic: fit,
+            states,
+        };
+        write_json(&self.path, &summary)
+    }
 }
 
 /// Fit σ_s = Su/(a + b·Su) to the drying states with Su > 0.
