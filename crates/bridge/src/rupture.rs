@@ -14,7 +14,7 @@ const SCAN_RATIO: f64 = 1.35;
 /// the gap needs and resolves δ1 to ~1e-6 rad given the solver's noise.
 const FOLD_XTOL: f64 = 1e-9;
 /// Tolerance on δ1 (rad) for a gap solve.
-const GAP_XTOL: f64 = 1e-13;
+const GAP_XTOL: f64 = 1e-12;
 
 /// The rupture state: the bridge at the maximum of D*(δ1) of `profile`.
 ///
@@ -132,8 +132,69 @@ pub fn solve_in_bracket<P>(
 where
     P: Fn(f64) -> Result<Bridge, BridgeError>,
 {
+    solve_near(profile, lo, hi, gap_star, None)
+}
+
+/// As [`solve_in_bracket`], with a predicted filling angle `guess` (e.g. extrapolated
+/// from neighbouring solutions) that is tried first to tighten the bracket.
+pub fn solve_near<P>(
+    profile: &P,
+    mut lo: GapPoint,
+    mut hi: GapPoint,
+    gap_star: f64,
+    guess: Option<f64>,
+) -> Result<Bridge, BridgeError>
+where
+    P: Fn(f64) -> Result<Bridge, BridgeError>,
+{
+    // The evaluation closest to the target gap, reused when Brent returns its angle.
+    let best = std::cell::Cell::new(None::<Bridge>);
+    let eval = |d: f64| -> Result<f64, BridgeError> {
+        let b = profile(d)?;
+        let closer = best
+            .get()
+            .is_none_or(|o| (b.gap_star - gap_star).abs() <= (o.gap_star - gap_star).abs());
+        if closer {
+            best.set(Some(b));
+        }
+        Ok(b.gap_star - gap_star)
+    };
+    if let Some(g) = guess.filter(|g| (lo.0.min(hi.0)..=lo.0.max(hi.0)).contains(g)) {
+        // Secant steps from the nearer bracket end and the guess, kept inside the
+        // bracket (which they keep tightening); Brent takes over if they leave it.
+        let (mut x0, mut f0) = if (g - lo.0).abs() < (g - hi.0).abs() {
+            (lo.0, lo.1 - gap_star)
+        } else {
+            (hi.0, hi.1 - gap_star)
+        };
+        let (mut x1, mut f1) = (g, eval(g)?);
+        for _ in 0..8 {
+            if f1 == 0.0 {
+                return Ok(best.get().expect("evaluated"));
+            }
+            if (f1 > 0.0) == (lo.1 > gap_star) {
+                lo = (x1, f1 + gap_star);
+            } else {
+                hi = (x1, f1 + gap_star);
+            }
+            let x2 = x1 - f1 * (x1 - x0) / (f1 - f0);
+            if !(x2 > lo.0.min(hi.0) && x2 < lo.0.max(hi.0)) {
+                break;
+            }
+            let f2 = eval(x2)?;
+            // The next secant correction estimates the error left at x2.
+            let converged = f2 == 0.0 || (f2 * (x2 - x1) / (f2 - f1)).abs() <= GAP_XTOL;
+            (x0, f0, x1, f1) = (x1, f1, x2, f2);
+            if converged {
+                return match best.get() {
+                    Some(b) => Ok(b),
+                    None => profile(x1),
+                };
+            }
+        }
+    }
     let d = brent_root(
-        |d| profile(d).map(|b| b.gap_star - gap_star),
+        eval,
         lo.0,
         hi.0,
         lo.1 - gap_star,
@@ -141,5 +202,26 @@ where
         GAP_XTOL,
         200,
     )?;
-    profile(d)
+    match best.get() {
+        Some(b) if b.delta1 == d => Ok(b),
+        _ => profile(d),
+    }
+}
+
+/// Filling angle predicted at `q` from up to the last three solutions `(q_i, δ1_i)`
+/// along the stable branch (Lagrange extrapolation; quadratic once three are known).
+///
+/// With q = √(D*_rupt − D*) the branch δ1(q) is smooth up to the fold, which makes the
+/// prediction good to O(Δq³) and the gap solve a few secant steps.
+pub(crate) fn extrapolate(history: &[(f64, f64)], q: f64) -> Option<f64> {
+    match history {
+        [.., (q0, d0), (q1, d1), (q2, d2)] => {
+            let l0 = (q - q1) * (q - q2) / ((q0 - q1) * (q0 - q2));
+            let l1 = (q - q0) * (q - q2) / ((q1 - q0) * (q1 - q2));
+            let l2 = (q - q0) * (q - q1) / ((q2 - q0) * (q2 - q1));
+            Some(l0 * d0 + l1 * d1 + l2 * d2)
+        }
+        [(q0, d0), (q1, d1)] => Some(d1 + (d1 - d0) / (q1 - q0) * (q - q1)),
+        _ => None,
+    }
 }

@@ -18,7 +18,7 @@ use std::fmt;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::rupture::{fold, solve_in_bracket, stable_at_gap};
+use crate::rupture::{extrapolate, fold, solve_near, stable_at_gap};
 use crate::{BridgeError, Model, validate};
 
 /// Parameters and resolution of a bridge table.
@@ -168,10 +168,30 @@ pub struct TableBridge {
     pub delta2: f64,
 }
 
+/// Axis constants derived from the spec, kept so that a lookup computes no logarithm
+/// besides ln r and ln(u* + u_c).
+#[derive(Clone, Copy, PartialEq)]
+struct Axes {
+    inv_h_r: f64,
+    w0: f64,
+    inv_h_u: f64,
+}
+
+impl Axes {
+    fn new(spec: &TableSpec) -> Axes {
+        Axes {
+            inv_h_r: if spec.n_r > 1 { 1.0 / spec.h_r() } else { 0.0 },
+            w0: spec.w0(),
+            inv_h_u: 1.0 / spec.h_u(),
+        }
+    }
+}
+
 /// A bridge table (see the module docs); `Send + Sync`, cheap to share.
 #[derive(Clone, PartialEq)]
 pub struct Table {
     spec: TableSpec,
+    axes: Axes,
     /// D*_rupt at (r, u*) nodes, index `ir * n_u + iu`.
     rupture: Vec<f64>,
     /// `NV` values per node, index `((ir * n_u + iu) * n_s + is) * NV`.
@@ -204,7 +224,7 @@ fn linear(x: f64, n: usize) -> (usize, usize, f64) {
     if n < 2 {
         return (0, 0, 0.0);
     }
-    let x = x.clamp(0.0, (n - 1) as f64);
+    let x = x.max(0.0).min((n - 1) as f64);
     let i = (x as usize).min(n - 2);
     (i, i + 1, x - i as f64)
 }
@@ -215,18 +235,15 @@ fn linear(x: f64, n: usize) -> (usize, usize, f64) {
 #[inline(always)]
 fn lagrange4(x: f64, n: usize) -> (usize, [f64; 4], usize) {
     if n >= 4 {
-        let x = x.clamp(0.0, (n - 1) as f64);
-        let i0 = ((x as usize).saturating_sub(1)).min(n - 4);
+        const SIXTH: f64 = 1.0 / 6.0;
+        let x = x.max(0.0).min((n - 1) as f64);
+        let i0 = ((x as usize).max(1) - 1).min(n - 4);
         let t = x - i0 as f64;
         let (a, b, c, d) = (t, t - 1.0, t - 2.0, t - 3.0);
+        let (ab, cd) = (a * b, c * d);
         (
             i0,
-            [
-                -b * c * d / 6.0,
-                a * c * d / 2.0,
-                -a * b * d / 2.0,
-                a * b * c / 6.0,
-            ],
+            [-b * cd * SIXTH, 0.5 * a * cd, -0.5 * ab * d, ab * c * SIXTH],
             4,
         )
     } else if n >= 2 {
@@ -255,6 +272,7 @@ impl Table {
         }
         Ok(Table {
             spec,
+            axes: Axes::new(&spec),
             rupture,
             values,
         })
@@ -267,24 +285,30 @@ impl Table {
 
     #[inline(always)]
     fn coords(&self, r: f64, u_star: f64) -> (f64, f64) {
-        let s = &self.spec;
-        let x = if s.n_r > 1 {
-            r.clamp(1.0, s.r_max).ln() / s.h_r()
-        } else {
-            0.0
-        };
-        let w = ((u_star.clamp(0.0, s.u_star_max) + s.u_star_corner).ln() - s.w0()) / s.h_u();
+        let (s, a) = (&self.spec, &self.axes);
+        let x = r.max(1.0).min(s.r_max).ln() * a.inv_h_r;
+        let w = ((u_star.max(0.0).min(s.u_star_max) + s.u_star_corner).ln() - a.w0) * a.inv_h_u;
         (x, w)
     }
 
     #[inline(always)]
     fn rupture_at(&self, x: f64, w: f64) -> f64 {
-        let (n_r, n_u) = (self.spec.n_r, self.spec.n_u);
-        let (ir, wr, taps_r) = lagrange4(x, n_r);
+        let n_u = self.spec.n_u;
+        let (ir, wr, taps_r) = lagrange4(x, self.spec.n_r);
         let (iu, wu, taps_u) = lagrange4(w, n_u);
+        let base = ir * n_u + iu;
+        if taps_r == 4 && taps_u == 4 {
+            // Common case: one bounds check for the whole 4×4 stencil.
+            let g = &self.rupture[base..base + 3 * n_u + 4];
+            let row = |a: usize| {
+                let o = a * n_u;
+                wu[0] * g[o] + wu[1] * g[o + 1] + wu[2] * g[o + 2] + wu[3] * g[o + 3]
+            };
+            return wr[0] * row(0) + wr[1] * row(1) + wr[2] * row(2) + wr[3] * row(3);
+        }
         let mut d = 0.0;
         for (a, &cr) in wr.iter().enumerate().take(taps_r) {
-            let row = &self.rupture[(ir + a) * n_u + iu..];
+            let row = &self.rupture[base + a * n_u..];
             let mut acc = 0.0;
             for (b, &cu) in wu.iter().enumerate().take(taps_u) {
                 acc += cu * row[b];
@@ -414,6 +438,7 @@ impl Table {
         let values = (0..n_val).map(|_| rd.f64()).collect::<Result<_, _>>()?;
         Ok(Table {
             spec,
+            axes: Axes::new(&spec),
             rupture,
             values,
         })
@@ -430,6 +455,8 @@ fn build_node(spec: &TableSpec, r: f64, u: f64) -> Result<(f64, Vec<f64>), Bridg
     let d_rupt = rupt.gap_star;
     let mut out = Vec::with_capacity(spec.n_s * NV);
     let mut prev = (rupt.delta1, rupt.gap_star);
+    // (s, δ1) so far: δ1 is smooth in s, so extrapolation predicts the next node well.
+    let mut history = Vec::with_capacity(spec.n_s);
     for is in 0..spec.n_s {
         let s = is as f64 / (spec.n_s - 1) as f64;
         let b = if is == 0 {
@@ -438,8 +465,16 @@ fn build_node(spec: &TableSpec, r: f64, u: f64) -> Result<(f64, Vec<f64>), Bridg
             contact
         } else {
             let gap = (1.0 - s * s) * d_rupt;
-            solve_in_bracket(&profile, prev, (contact.delta1, contact.gap_star), gap)?
+            let guess = extrapolate(&history, s);
+            solve_near(
+                &profile,
+                prev,
+                (contact.delta1, contact.gap_star),
+                gap,
+                guess,
+            )?
         };
+        history.push((s, b.delta1));
         prev = (b.delta1, b.gap_star);
         out.extend_from_slice(&[b.force_star, b.volume_star.ln(), b.delta1, b.delta2]);
     }

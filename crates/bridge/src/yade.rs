@@ -25,7 +25,7 @@ use std::fmt::Write as _;
 
 use rayon::prelude::*;
 
-use crate::rupture::{fold, solve_in_bracket, stable_at_gap};
+use crate::rupture::{extrapolate, fold, solve_near, stable_at_gap};
 use crate::solver::scalar::brent_root;
 use crate::{Bridge, BridgeError, Model, validate};
 
@@ -201,18 +201,25 @@ impl CapillaryFile {
                     .ok_or_else(|| BridgeError::Solver("no bridge at contact".into()))?;
                 let mut col = vec![None; gaps.len()];
                 let mut prev = (rupt.delta1, rupt.gap_star);
+                // (√(D*_rupt − D*), δ1) of the solutions so far, from rupture down.
+                let mut history = vec![(0.0, rupt.delta1)];
                 for (i, &g) in gaps.iter().enumerate().rev() {
                     if g > rupt.gap_star {
                         continue;
                     }
+                    let q = (rupt.gap_star - g).sqrt();
                     let b = if g == rupt.gap_star {
                         rupt
                     } else if g == 0.0 {
                         contact
                     } else {
-                        solve_in_bracket(&profile, prev, (contact.delta1, contact.gap_star), g)?
+                        let guess = extrapolate(&history, q);
+                        solve_near(&profile, prev, (contact.delta1, contact.gap_star), g, guess)?
                     };
                     prev = (b.delta1, b.gap_star);
+                    if g < rupt.gap_star {
+                        history.push((q, b.delta1));
+                    }
                     col[i] = Some(b);
                 }
                 Ok(col)
