@@ -2,17 +2,90 @@
 //! filling angle), the stable bridge at a gap (fold search plus gap solve), a table
 //! lookup, and the default set of Yade capillary files.
 //!
-//! `cargo bench -p bridge -- --quick`; figures go to docs/performance.md.
+//! `cargo bench -p bridge --bench bridge -- --quick`; figures go to docs/performance.md.
+//!
+//! The single-threaded benchmarks measure the benchmark thread's on-CPU time
+//! (`/proc/thread-self/schedstat`, wall time where that file is missing), so that other
+//! processes on a shared machine do not inflate them; the parallel capillary-file set is
+//! measured in wall time, which is what its target is about.
 
 use std::hint::black_box;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use bridge::yade::{CapillaryFile, CapillaryFileSpec, YADE_RADIUS_RATIOS};
 use bridge::{Model, Table, TableSpec, bridge_at_gap, profile::young_laplace, rupture};
-use criterion::{Criterion, criterion_group, criterion_main};
+use criterion::measurement::{Measurement, ValueFormatter};
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use rayon::prelude::*;
 
-fn direct(c: &mut Criterion) {
+/// On-CPU time of the calling thread, in ns (Linux), or `None`.
+fn thread_cpu_ns() -> Option<u64> {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Criterion measurement: on-CPU nanoseconds of the benchmark thread.
+struct ThreadCpu;
+
+/// Formats nanosecond values as ns/µs/ms/s.
+struct Nanos;
+
+impl ValueFormatter for Nanos {
+    fn scale_values(&self, typical: f64, values: &mut [f64]) -> &'static str {
+        let (div, unit) = match typical {
+            t if t < 1e3 => (1.0, "ns"),
+            t if t < 1e6 => (1e3, "µs"),
+            t if t < 1e9 => (1e6, "ms"),
+            _ => (1e9, "s"),
+        };
+        values.iter_mut().for_each(|v| *v /= div);
+        unit
+    }
+    fn scale_throughputs(&self, typical: f64, t: &Throughput, values: &mut [f64]) -> &'static str {
+        let n = match t {
+            Throughput::Elements(n) | Throughput::Bytes(n) | Throughput::BytesDecimal(n) => *n,
+            _ => 1,
+        } as f64;
+        values.iter_mut().for_each(|v| *v = n * 1e9 / *v);
+        let _ = typical;
+        "elem/s"
+    }
+    fn scale_for_machines(&self, _values: &mut [f64]) -> &'static str {
+        "ns"
+    }
+}
+
+impl Measurement for ThreadCpu {
+    type Intermediate = (Option<u64>, Instant);
+    type Value = f64;
+    fn start(&self) -> Self::Intermediate {
+        (thread_cpu_ns(), Instant::now())
+    }
+    fn end(&self, (cpu, wall): Self::Intermediate) -> f64 {
+        match (cpu, thread_cpu_ns()) {
+            (Some(a), Some(b)) => (b - a) as f64,
+            _ => wall.elapsed().as_nanos() as f64,
+        }
+    }
+    fn add(&self, a: &f64, b: &f64) -> f64 {
+        a + b
+    }
+    fn zero(&self) -> f64 {
+        0.0
+    }
+    fn to_f64(&self, v: &f64) -> f64 {
+        *v
+    }
+    fn formatter(&self) -> &dyn ValueFormatter {
+        &Nanos
+    }
+}
+
+fn direct(c: &mut Criterion<ThreadCpu>) {
     let mut g = c.benchmark_group("direct");
     // r = 2, θ = 0, u* = 10, δ1 = 30°: one Young–Laplace profile with event location.
     g.bench_function("profile_at_filling_angle", |b| {
@@ -56,7 +129,7 @@ fn direct(c: &mut Criterion) {
     g.finish();
 }
 
-fn table(c: &mut Criterion) {
+fn table(c: &mut Criterion<ThreadCpu>) {
     let spec = TableSpec::new(Model::YoungLaplace, 0.0, 10.0, 1000.0);
     let table = Table::build(&spec).unwrap();
     // 4096 queries spread over the domain (r, u*, ξ), some beyond rupture.
@@ -75,6 +148,36 @@ fn table(c: &mut Criterion) {
             (r, u, 1.05 * h(3) * table.rupture_gap_star(r, u))
         })
         .collect();
+    // Throughput of a loop over 4096 independent lookups, as the DEM does per step.
+    let mut g = c.benchmark_group("table");
+    g.throughput(Throughput::Elements(queries.len() as u64));
+    g.bench_function("lookup_batch_4096", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &(r, u, d) in &queries {
+                if let Some(t) = table.lookup(black_box(r), black_box(u), black_box(d)) {
+                    acc += t.force_star + t.volume_star;
+                }
+            }
+            acc
+        })
+    });
+    // The DEM's case: one pair (fixed r) at one suction, gap varying.
+    let section = table.section(2.0, 10.0);
+    let gaps: Vec<f64> = queries.iter().map(|q| q.2 / 1.05).collect();
+    g.bench_function("section_lookup_batch_4096", |b| {
+        b.iter(|| {
+            let mut acc = 0.0;
+            for &d in &gaps {
+                if let Some(t) = section.lookup(black_box(d * section.rupture_gap_star())) {
+                    acc += t.force_star + t.volume_star;
+                }
+            }
+            acc
+        })
+    });
+    g.finish();
+    // Latency of one lookup.
     let mut i = 0usize;
     c.bench_function("table/lookup", |b| {
         b.iter(|| {
@@ -99,5 +202,10 @@ fn capillary_files(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, direct, table, capillary_files);
-criterion_main!(benches);
+criterion_group! {
+    name = single_thread;
+    config = Criterion::default().with_measurement(ThreadCpu);
+    targets = direct, table
+}
+criterion_group!(parallel, capillary_files);
+criterion_main!(single_thread, parallel);

@@ -23,7 +23,7 @@ use std::str::FromStr;
 
 use serde::{Deserialize, Serialize};
 
-pub use table::{Table, TableBridge, TableFormatError, TableSpec};
+pub use table::{Table, TableBridge, TableFormatError, TableSection, TableSpec};
 
 /// Largest accepted contact angle (exclusive), 80°, in radians.
 pub const MAX_CONTACT_ANGLE: f64 = 80.0 * PI / 180.0;

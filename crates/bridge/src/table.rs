@@ -207,6 +207,49 @@ impl fmt::Debug for Table {
     }
 }
 
+/// A [`Table`] at fixed (r, u*), from [`Table::section`]: cheap to copy and to query.
+#[derive(Clone, Copy, Debug)]
+pub struct TableSection<'a> {
+    values: &'a [f64],
+    n_s: usize,
+    d_rupt: f64,
+    /// Offsets of the four (r, u*) corners' s-columns in `values`.
+    bases: [usize; 4],
+    weights: [f64; 4],
+}
+
+impl TableSection<'_> {
+    /// D*_rupt at this (r, u*).
+    pub fn rupture_gap_star(&self) -> f64 {
+        self.d_rupt
+    }
+
+    /// The stable bridge at gap `gap_star` (see [`Table::lookup`]).
+    #[inline]
+    pub fn lookup(&self, gap_star: f64) -> Option<TableBridge> {
+        let d = gap_star.max(0.0);
+        if d > self.d_rupt || gap_star.is_nan() {
+            return None;
+        }
+        let s = (1.0 - d / self.d_rupt).max(0.0).sqrt();
+        let (s0, _, ts) = linear(s * (self.n_s - 1) as f64, self.n_s);
+        let mut out = [0.0; NV];
+        for (&base, &c) in self.bases.iter().zip(&self.weights) {
+            // The nodes s0 and s0 + 1 of one corner are adjacent: one slice of 2·NV.
+            let v = &self.values[base + s0 * NV..base + s0 * NV + 2 * NV];
+            for k in 0..NV {
+                out[k] += c * ((1.0 - ts) * v[k] + ts * v[NV + k]);
+            }
+        }
+        Some(TableBridge {
+            force_star: out[0],
+            volume_star: out[1].exp(),
+            delta1: out[2],
+            delta2: out[3],
+        })
+    }
+}
+
 /// Why bytes could not be read back as a table.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum TableFormatError {
@@ -327,38 +370,36 @@ impl Table {
     /// The stable bridge at gap `gap_star`, or `None` beyond the rupture gap.
     ///
     /// `gap_star < 0` is evaluated at 0 and NaN gives `None`; r is clamped to
-    /// [1, r_max] and u* to [0, u*_max]. No allocation.
+    /// [1, r_max] and u* to [0, u*_max]. No allocation. Same as
+    /// `self.section(r, u_star).lookup(gap_star)`.
     #[inline]
     pub fn lookup(&self, r: f64, u_star: f64, gap_star: f64) -> Option<TableBridge> {
+        self.section(r, u_star).lookup(gap_star)
+    }
+
+    /// The table at fixed (r, u*): D*_rupt and the (r, u*) interpolation weights, worked
+    /// out once, so that lookups along the gap (a bridge between two given spheres at
+    /// one suction) only interpolate in s.
+    #[inline]
+    pub fn section(&self, r: f64, u_star: f64) -> TableSection<'_> {
         let (x, w) = self.coords(r, u_star);
         let d_rupt = self.rupture_at(x, w);
-        let d = gap_star.max(0.0);
-        if d > d_rupt || gap_star.is_nan() {
-            return None;
-        }
         let spec = &self.spec;
-        let s = (1.0 - d / d_rupt).max(0.0).sqrt();
         let (r0, r1, tr) = linear(x, spec.n_r);
         let (u0, u1, tu) = linear(w, spec.n_u);
-        let (s0, s1, ts) = linear(s * (spec.n_s - 1) as f64, spec.n_s);
-        let mut out = [0.0; NV];
-        for (ir, cr) in [(r0, 1.0 - tr), (r1, tr)] {
-            for (iu, cu) in [(u0, 1.0 - tu), (u1, tu)] {
-                let base = (ir * spec.n_u + iu) * spec.n_s;
-                let c = cr * cu;
-                let a = &self.values[(base + s0) * NV..(base + s0) * NV + NV];
-                let b = &self.values[(base + s1) * NV..(base + s1) * NV + NV];
-                for k in 0..NV {
-                    out[k] += c * ((1.0 - ts) * a[k] + ts * b[k]);
-                }
-            }
+        let base = |ir: usize, iu: usize| (ir * spec.n_u + iu) * spec.n_s * NV;
+        TableSection {
+            values: &self.values,
+            n_s: spec.n_s,
+            d_rupt,
+            bases: [base(r0, u0), base(r0, u1), base(r1, u0), base(r1, u1)],
+            weights: [
+                (1.0 - tr) * (1.0 - tu),
+                (1.0 - tr) * tu,
+                tr * (1.0 - tu),
+                tr * tu,
+            ],
         }
-        Some(TableBridge {
-            force_star: out[0],
-            volume_star: out[1].exp(),
-            delta1: out[2],
-            delta2: out[3],
-        })
     }
 
     /// The state at rupture, `lookup` at D*_rupt(r, u*).

@@ -85,6 +85,20 @@ fn rupture_is_sharp_and_overlap_is_contact() {
 }
 
 #[test]
+fn sections_give_the_same_lookups() {
+    let t = table();
+    for &(r, u) in &[(1.0, 0.0), (1.37, 0.02), (2.9, 250.0)] {
+        let sec = t.section(r, u);
+        assert_eq!(sec.rupture_gap_star(), t.rupture_gap_star(r, u));
+        for k in 0..=50 {
+            let gap = (k as f64 / 49.0 - 0.01) * sec.rupture_gap_star();
+            assert_eq!(sec.lookup(gap), t.lookup(r, u, gap));
+        }
+        assert_eq!(sec.lookup(f64::NAN), None);
+    }
+}
+
+#[test]
 fn nodes_reproduce_direct_solves() {
     // At a node (r = 1, u* = 0 and u* = u*_max) the table holds the solved values.
     let t = table();
