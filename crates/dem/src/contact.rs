@@ -70,7 +70,13 @@ impl PairBuffers {
 /// Whether spheres of radii `ri`, `rj` at centre distance `dist` touch or overlap.
 #[inline]
 pub fn touching(ri: f64, rj: f64, dist: f64) -> bool {
-    dist - ri - rj <= TOUCH_TOLERANCE * (ri + rj)
+    gap_touches(dist - (ri + rj), ri + rj)
+}
+
+/// Whether surface gap `gap` between spheres of radius sum `rsum` counts as touching.
+#[inline]
+pub fn gap_touches(gap: f64, rsum: f64) -> bool {
+    gap <= TOUCH_TOLERANCE * rsum
 }
 
 /// Contact geometry stage: unit normals and centre distances of all listed pairs.
@@ -138,14 +144,10 @@ pub fn forces(
                 let v = state.vel[j] - state.vel[i] + cell.strain_rate * l
                     - (state.angvel[i] * ri + state.angvel[j] * rj).cross(n);
                 let vt = v - n * v.dot(n);
-                // Rotate the spring into the new tangent plane, keeping its magnitude.
+                // Project the spring into the new tangent plane (the magnitude lost is
+                // second order in the rotation per step), then add the increment.
                 let old = shear[k];
-                let mut fs = old - n * old.dot(n);
-                let len2 = fs.length_squared();
-                if len2 > 0.0 {
-                    fs *= (old.length_squared() / len2).sqrt();
-                }
-                fs -= vt * (law.stiffness_ratio * kn * dt);
+                let mut fs = old - n * old.dot(n) - vt * (law.stiffness_ratio * kn * dt);
                 let limit = law.mu * fn_;
                 let fs_len2 = fs.length_squared();
                 if fs_len2 > limit * limit {
@@ -155,7 +157,7 @@ pub fn forces(
                 let f = n * fn_ + fs;
                 force[k] = f;
                 moment[k] = n.cross(fs);
-                acc.add_pair(f, l, kn);
+                acc.add_pair(f, n, d, kn);
             }
             acc
         })

@@ -66,7 +66,8 @@ pub fn cubic_cell(radii: &[f64], fraction: f64) -> DVec3 {
 }
 
 /// Place spheres of `radii` at random without overlap in the periodic cell `cell`
-/// (random sequential addition, largest first), reproducibly from `seed`.
+/// (random sequential addition, largest first), reproducibly from `seed`. Spheres
+/// are numbered in spatial (cell-list) order.
 pub fn random_loose(radii: &[f64], cell: DVec3, seed: u64) -> Result<Packing, GenerateError> {
     if radii.is_empty() {
         return Err(GenerateError::NoParticles);
@@ -127,9 +128,12 @@ pub fn random_loose(radii: &[f64], cell: DVec3, seed: u64) -> Result<Packing, Ge
         positions.push(x);
         placed_radii.push(r);
     }
+    // Number spheres bin by bin, so that neighbours are close in memory.
+    let mut order: Vec<usize> = (0..positions.len()).collect();
+    order.sort_by_key(|&k| flat((positions[k] / bin_size).floor().as_ivec3().min(nb - 1)));
     Ok(Packing {
-        positions,
-        radii: placed_radii,
+        positions: order.iter().map(|&k| positions[k]).collect(),
+        radii: order.iter().map(|&k| placed_radii[k]).collect(),
         cell,
         clump: None,
     })

@@ -31,6 +31,9 @@ pub struct SimParams {
     pub interaction_range: f64,
     /// Stress servo gains.
     pub servo: ServoParams,
+    /// Steps between recounts of the bridges' fusion numbers (they are also recounted
+    /// whenever a bridge forms, and by `update_interactions`).
+    pub fusion_interval: u64,
 }
 
 impl Default for SimParams {
@@ -41,6 +44,7 @@ impl Default for SimParams {
             skin_factor: 0.1,
             interaction_range: 0.0,
             servo: ServoParams::default(),
+            fusion_interval: 50,
         }
     }
 }
@@ -263,7 +267,8 @@ impl Simulation {
 
     /// One step: neighbours → geometry → contact → capillary → cell → integration.
     pub fn step(&mut self) {
-        let t = self.interactions(self.dt);
+        let recount = self.steps.is_multiple_of(self.params.fusion_interval.max(1));
+        let t = self.interactions(self.dt, recount);
         let diag = self.stress.net_diagonal();
         let stiffness = self.contact_sums.stiffness / self.cell.volume();
         self.cell.strain_rate =
@@ -294,8 +299,9 @@ impl Simulation {
     }
 
     /// Neighbours, geometry, contact and capillary forces and the stress tensors, with
-    /// the tangential springs advanced over `dt`; returns the time stamp after them.
-    fn interactions(&mut self, dt: f64) -> Instant {
+    /// the tangential springs advanced over `dt` and fusion numbers recounted when
+    /// asked; returns the time stamp after them.
+    fn interactions(&mut self, dt: f64, recount_fusion: bool) -> Instant {
         let t = Instant::now();
         if self.neighbours.needs_rebuild(&self.cell) {
             self.neighbours
@@ -318,7 +324,7 @@ impl Simulation {
         );
         let t = self.timers.lap(Stage::Contact, t);
         self.capillary_sums = match &mut self.capillary {
-            Some(cap) => cap.stage(&self.state, &mut self.pairs, &mut self.buf),
+            Some(cap) => cap.stage(&self.state, &mut self.pairs, &mut self.buf, recount_fusion),
             None => PairSums::default(),
         };
         let t = self.timers.lap(Stage::Capillary, t);
@@ -330,7 +336,7 @@ impl Simulation {
     /// Recompute neighbours, geometry, contact and capillary forces and stresses
     /// without moving anything or advancing tangential springs (frozen geometry).
     pub fn update_interactions(&mut self) {
-        self.interactions(0.0);
+        self.interactions(0.0, true);
     }
 
     /// Run under `control` until [`Equilibrium`] holds (checked every
@@ -400,12 +406,16 @@ impl Simulation {
     }
 
     /// Unbalanced-force ratio: mean resultant force on spheres over mean interaction
-    /// force (contacts and bridges); infinite when no interaction carries force.
+    /// force (pairs carrying contact or capillary force); infinite when none does.
     pub fn unbalanced_force_ratio(&self) -> f64 {
         let n = self.state.len() as f64;
         let resultant = self.state.force.iter().map(|f| f.length()).sum::<f64>() / n;
-        let count = self.contact_sums.count + self.capillary_sums.count;
-        let total = self.contact_sums.force_sum + self.capillary_sums.force_sum;
+        let (count, total) = self
+            .buf
+            .force
+            .iter()
+            .filter(|f| **f != DVec3::ZERO)
+            .fold((0usize, 0.0), |(c, t), f| (c + 1, t + f.length()));
         if count == 0 || total == 0.0 {
             return f64::INFINITY;
         }

@@ -12,8 +12,6 @@ pub struct PairSums {
     pub stiffness: DVec3,
     /// Number of pairs counted.
     pub count: u64,
-    /// Σ |F| over them (N).
-    pub force_sum: f64,
 }
 
 impl Default for PairSums {
@@ -22,20 +20,19 @@ impl Default for PairSums {
             tensor: DMat3::ZERO,
             stiffness: DVec3::ZERO,
             count: 0,
-            force_sum: 0.0,
         }
     }
 }
 
 impl PairSums {
-    /// Add one pair: force `f` on j, branch vector `l` (i → j), normal stiffness `kn`.
+    /// Add one contact: force `f` on j, unit normal `n` (i → j), centre distance `d`,
+    /// normal stiffness `kn`.
     #[inline]
-    pub fn add_pair(&mut self, f: DVec3, l: DVec3, kn: f64) {
-        self.tensor += outer(f, l);
-        let nl = l * l;
-        self.stiffness += nl * nl * (kn / l.length_squared());
+    pub fn add_pair(&mut self, f: DVec3, n: DVec3, d: f64, kn: f64) {
+        self.tensor += outer(f, n * d);
+        let n2 = n * n;
+        self.stiffness += n2 * n2 * (kn * d * d);
         self.count += 1;
-        self.force_sum += f.length();
     }
 
     /// Sum of per-chunk sums, in chunk order (deterministic).
@@ -44,7 +41,6 @@ impl PairSums {
             tensor: a.tensor + b.tensor,
             stiffness: a.stiffness + b.stiffness,
             count: a.count + b.count,
-            force_sum: a.force_sum + b.force_sum,
         })
     }
 }

@@ -10,6 +10,8 @@
 //! table is piecewise linear in s = √(1 − D/D_rupt) between its s nodes, so each pair
 //! keeps D_rupt and the values at the two s nodes around its current gap; the cache is
 //! refreshed only when the gap crosses a node. The result equals the table's lookup.
+//! Fusion numbers are recounted every `SimParams::fusion_interval` steps, whenever a
+//! bridge forms, and at every `update_interactions`.
 
 pub mod fusion;
 pub mod water;
@@ -20,7 +22,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::contact::{PairBuffers, touching};
+use crate::contact::{PairBuffers, gap_touches, touching};
 use crate::neighbours::Pairs;
 use crate::par::CHUNK;
 use crate::state::State;
@@ -69,17 +71,40 @@ pub struct BridgeRecord {
     pub delta_j: f64,
 }
 
-/// Table values at the two s nodes bracketing a pair's gap.
+/// What a pair needs at one suction: its table coordinates, its rupture gap, and the
+/// table values at the two s nodes bracketing its current gap.
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Segment {
-    /// Lower node index, `u32::MAX` when not cached.
+struct PairCache {
+    /// Radius ratio r = R2/R1 and dimensionless suction u* of the pair.
+    r: f64,
+    u: f64,
+    /// D*_rupt and D_rupt (m); NaN when the cache is empty.
+    rupt_star: f64,
+    rupt: f64,
+    /// 1/D_rupt (1/m), 0 when D_rupt = 0.
+    inv_rupt: f64,
+    /// r_i + r_j (m).
+    rsum: f64,
+    /// 2πγR2 (N): F = F*·scale.
+    scale: f64,
+    /// Whether sphere i is the smaller one (δ1 lies on it).
+    i_small: bool,
+    /// Lower s node of the segment, `u32::MAX` when not cached.
     node: u32,
     /// (F*, δ1, δ2) at nodes `node` and `node + 1`.
     lo: [f64; 3],
     hi: [f64; 3],
 }
 
-const NO_SEGMENT: Segment = Segment {
+const EMPTY: PairCache = PairCache {
+    r: 1.0,
+    u: 0.0,
+    rupt_star: f64::NAN,
+    rupt: f64::NAN,
+    inv_rupt: 0.0,
+    rsum: 0.0,
+    scale: 0.0,
+    i_small: true,
     node: u32::MAX,
     lo: [0.0; 3],
     hi: [0.0; 3],
@@ -92,20 +117,30 @@ fn pair_coords(ri: f64, rj: f64, suction: f64, gamma: f64) -> (f64, f64, f64) {
     (r2 / r1, r2, suction * r2 / gamma)
 }
 
+/// Add an attractive bridge force `fp` (N) along the branch (unit normal `n`, centre
+/// distance `d`) to the force on j, and its term to the capillary stress sums.
+#[inline]
+fn apply(force: &mut DVec3, fp: f64, n: DVec3, d: f64, acc: &mut PairSums) {
+    *force -= n * fp;
+    acc.tensor += outer(n * fp, n * d);
+    acc.count += 1;
+}
+
 /// Per-pair capillary state: settings, per-pair caches (valid for one suction and one
 /// pair list) and the fusion workspace.
 #[derive(Debug)]
 pub(crate) struct Capillary {
     settings: CapillarySettings,
-    /// D_rupt per pair (m); NaN when not computed.
-    rupture: Vec<f64>,
-    segment: Vec<Segment>,
+    /// Per-pair cache, parallel to the pair list.
+    cache: Vec<PairCache>,
     /// Raw force F (N) and filling angles on i and j, per pair (valid where bridged).
     raw: Vec<[f64; 3]>,
-    /// Bridge slot per pair (index into `geoms`), `u32::MAX` when none.
-    slot: Vec<u32>,
-    geoms: Vec<BridgeGeom>,
+    /// Fusion number per pair (valid where bridged).
     fusion: Vec<u32>,
+    /// Fusion numbers must be recounted at the next evaluation.
+    recount: bool,
+    geoms: Vec<BridgeGeom>,
+    geom_pairs: Vec<u32>,
     workspace: FusionWorkspace,
 }
 
@@ -114,12 +149,12 @@ impl Clone for Capillary {
     fn clone(&self) -> Self {
         Capillary {
             settings: self.settings.clone(),
-            rupture: self.rupture.clone(),
-            segment: self.segment.clone(),
+            cache: self.cache.clone(),
             raw: self.raw.clone(),
-            slot: self.slot.clone(),
-            geoms: self.geoms.clone(),
             fusion: self.fusion.clone(),
+            recount: self.recount,
+            geoms: Vec::new(),
+            geom_pairs: Vec::new(),
             workspace: FusionWorkspace::new(),
         }
     }
@@ -129,12 +164,12 @@ impl Capillary {
     pub(crate) fn new(settings: CapillarySettings) -> Self {
         Capillary {
             settings,
-            rupture: Vec::new(),
-            segment: Vec::new(),
+            cache: Vec::new(),
             raw: Vec::new(),
-            slot: Vec::new(),
-            geoms: Vec::new(),
             fusion: Vec::new(),
+            recount: true,
+            geoms: Vec::new(),
+            geom_pairs: Vec::new(),
             workspace: FusionWorkspace::new(),
         }
     }
@@ -146,12 +181,12 @@ impl Capillary {
     /// Replace the settings; the per-pair caches are dropped.
     pub(crate) fn set_settings(&mut self, settings: CapillarySettings) {
         self.settings = settings;
-        self.invalidate(self.rupture.len());
+        self.invalidate(self.cache.len());
     }
 
     pub(crate) fn set_suction(&mut self, suction: f64) {
         self.settings.suction = suction;
-        self.invalidate(self.rupture.len());
+        self.invalidate(self.cache.len());
     }
 
     pub(crate) fn set_form_within_rupture(&mut self, on: bool) {
@@ -160,12 +195,12 @@ impl Capillary {
 
     /// Drop the per-pair caches (new pair list or new suction).
     pub(crate) fn invalidate(&mut self, n_pairs: usize) {
-        self.rupture.clear();
-        self.rupture.resize(n_pairs, f64::NAN);
-        self.segment.clear();
-        self.segment.resize(n_pairs, NO_SEGMENT);
+        self.cache.clear();
+        self.cache.resize(n_pairs, EMPTY);
         self.raw.resize(n_pairs, [0.0; 3]);
-        self.slot.resize(n_pairs, u32::MAX);
+        self.fusion.clear();
+        self.fusion.resize(n_pairs, 0);
+        self.recount = true;
     }
 
     /// Largest rupture gap (m) between spheres with radii in [r_min, r_max] at the
@@ -185,111 +220,129 @@ impl Capillary {
         1.05 * d
     }
 
-    /// The capillary stage: form, keep or break bridges, evaluate forces, count fusion,
-    /// add F' (attractive, along −n on j) to the pair forces, and return the sums of the
+    /// The capillary stage: form, keep or break bridges and evaluate their forces, add
+    /// F' (attractive, along −n on j) to the pair forces, and return the sums of the
     /// capillary stress (1/V) Σ F'·|l| n⊗n (positive for attraction).
+    ///
+    /// With `recount` (or after the caches were dropped) fusion numbers are recounted
+    /// before the forces are applied. Otherwise each bridge applies its last m in the
+    /// same pass, and m is recounted afterwards if a bridge formed (a new bridge needs
+    /// its m; a broken one leaves its neighbours' m one too high until the next recount).
     pub(crate) fn stage(
         &mut self,
         state: &State,
         pairs: &mut Pairs,
         buf: &mut PairBuffers,
+        recount: bool,
     ) -> PairSums {
         let n_pairs = pairs.len();
-        if self.rupture.len() != n_pairs {
+        if self.cache.len() != n_pairs {
             self.invalidate(n_pairs);
         }
-        let settings = &self.settings;
+        let exact = recount || self.recount;
+        let settings = self.settings.clone();
         let table = &*settings.table;
         let n_s = table.spec().n_s;
         let (pi, pj) = (&pairs.i, &pairs.j);
         let (normal, dist) = (&buf.normal, &buf.dist);
         let radius = &state.radius;
-        // Bridges of each chunk, in pair order.
-        let found: Vec<Vec<(u32, BridgeGeom)>> = (
+        let (fusion, rule) = (&self.fusion, settings.rule);
+        let parts: Vec<(bool, PairSums)> = (
             pairs.bridge.par_chunks_mut(CHUNK),
-            self.rupture.par_chunks_mut(CHUNK),
-            self.segment.par_chunks_mut(CHUNK),
+            self.cache.par_chunks_mut(CHUNK),
             self.raw.par_chunks_mut(CHUNK),
+            buf.force.par_chunks_mut(CHUNK),
         )
             .into_par_iter()
             .enumerate()
-            .map(|(c, (bridge, rupture, segment, raw))| {
+            .map(|(c, (bridge, cache, raw, force))| {
                 let base = c * CHUNK;
-                let mut out = Vec::new();
+                let mut formed = false;
+                let mut acc = PairSums::default();
                 for k in 0..bridge.len() {
                     let p = base + k;
-                    let (i, j) = (pi[p] as usize, pj[p] as usize);
-                    let (ri, rj) = (radius[i], radius[j]);
                     let d = dist[p];
-                    let gap = d - ri - rj;
-                    let contact = touching(ri, rj, d);
-                    if !(bridge[k] || contact || settings.form_within_rupture) {
+                    let was = bridge[k];
+                    let pc = &mut cache[k];
+                    if !was && pc.rupt.is_nan() {
+                        let (ri, rj) = (radius[pi[p] as usize], radius[pj[p] as usize]);
+                        if !(settings.form_within_rupture || touching(ri, rj, d)) {
+                            continue;
+                        }
+                    }
+                    if pc.rupt.is_nan() {
+                        let (ri, rj) = (radius[pi[p] as usize], radius[pj[p] as usize]);
+                        let (r, r2, u) = pair_coords(ri, rj, settings.suction, settings.gamma);
+                        let rupt_star = table.rupture_gap_star(r, u);
+                        let rupt = rupt_star * r2;
+                        *pc = PairCache {
+                            r,
+                            u,
+                            rupt_star,
+                            rupt,
+                            inv_rupt: if rupt > 0.0 { 1.0 / rupt } else { 0.0 },
+                            rsum: ri + rj,
+                            scale: std::f64::consts::TAU * settings.gamma * r2,
+                            i_small: ri <= rj,
+                            ..EMPTY
+                        };
+                    }
+                    let gap = d - pc.rsum;
+                    let contact = gap_touches(gap, pc.rsum);
+                    let now = (was || contact || settings.form_within_rupture)
+                        && (contact || gap <= pc.rupt);
+                    bridge[k] = now;
+                    formed |= now && !was;
+                    if !now {
                         continue;
                     }
-                    let (r, r2, u) = pair_coords(ri, rj, settings.suction, settings.gamma);
-                    if rupture[k].is_nan() {
-                        rupture[k] = table.rupture_gap_star(r, u) * r2;
-                    }
-                    let d_rupt = rupture[k];
-                    bridge[k] = (bridge[k] || contact || settings.form_within_rupture)
-                        && (contact || gap <= d_rupt);
-                    if !bridge[k] {
-                        continue;
-                    }
-                    // Position in the table's s axis and the bracketing nodes.
-                    let xi = if d_rupt > 0.0 {
-                        (gap.max(0.0) / d_rupt).min(1.0)
-                    } else {
-                        0.0
-                    };
+                    // Position on the table's s axis and the bracketing nodes.
+                    let xi = (gap.max(0.0) * pc.inv_rupt).min(1.0);
                     let t = (1.0 - xi).sqrt() * (n_s - 1) as f64;
-                    let node = (t.floor() as usize).min(n_s - 2);
-                    if segment[k].node != node as u32 {
+                    let node = (t as usize).min(n_s - 2);
+                    if pc.node != node as u32 {
                         let at = |m: usize| -> [f64; 3] {
                             let s = m as f64 / (n_s - 1) as f64;
-                            let gap_star = d_rupt / r2 * (1.0 - s * s);
                             let b = table
-                                .lookup(r, u, gap_star)
-                                .unwrap_or_else(|| table.rupture_state(r, u));
+                                .lookup(pc.r, pc.u, pc.rupt_star * (1.0 - s * s))
+                                .unwrap_or_else(|| table.rupture_state(pc.r, pc.u));
                             [b.force_star, b.delta1, b.delta2]
                         };
-                        segment[k] = Segment {
-                            node: node as u32,
-                            lo: at(node),
-                            hi: at(node + 1),
-                        };
+                        pc.node = node as u32;
+                        pc.lo = at(node);
+                        pc.hi = at(node + 1);
                     }
-                    let sg = &segment[k];
                     let w = t - node as f64;
-                    let v = [0, 1, 2].map(|q| sg.lo[q] + w * (sg.hi[q] - sg.lo[q]));
-                    let force = v[0] * std::f64::consts::TAU * settings.gamma * r2;
-                    // δ1 lies on the smaller sphere.
-                    let (delta_i, delta_j) = if ri <= rj { (v[1], v[2]) } else { (v[2], v[1]) };
-                    raw[k] = [force, delta_i, delta_j];
-                    out.push((
-                        p as u32,
-                        BridgeGeom {
-                            i: i as u32,
-                            j: j as u32,
-                            normal: normal[p],
-                            delta_i,
-                            delta_j,
-                        },
-                    ));
+                    let v = [0, 1, 2].map(|q| pc.lo[q] + w * (pc.hi[q] - pc.lo[q]));
+                    let f = v[0] * pc.scale;
+                    raw[k] = if pc.i_small {
+                        [f, v[1], v[2]]
+                    } else {
+                        [f, v[2], v[1]]
+                    };
+                    if !exact {
+                        apply(
+                            &mut force[k],
+                            f * rule.factor(fusion[p]),
+                            normal[p],
+                            d,
+                            &mut acc,
+                        );
+                    }
                 }
-                out
+                (formed, acc)
             })
             .collect();
-        self.slot.fill(u32::MAX);
-        self.geoms.clear();
-        for (p, g) in found.into_iter().flatten() {
-            self.slot[p as usize] = self.geoms.len() as u32;
-            self.geoms.push(g);
+        let formed = parts.iter().any(|p| p.0);
+        if !exact {
+            if formed {
+                self.count_fusion(state.len(), pairs, buf);
+            }
+            let sums: Vec<PairSums> = parts.into_iter().map(|p| p.1).collect();
+            return PairSums::total(&sums);
         }
-        self.fusion.clear();
-        self.fusion
-            .extend_from_slice(self.workspace.compute(state.len(), &self.geoms));
-        let (slot, fusion, raw, rule) = (&self.slot, &self.fusion, &self.raw, settings.rule);
+        self.count_fusion(state.len(), pairs, buf);
+        let (fusion, raw, bridge) = (&self.fusion, &self.raw, &pairs.bridge);
         let sums: Vec<PairSums> = buf
             .force
             .par_chunks_mut(CHUNK)
@@ -299,20 +352,42 @@ impl Capillary {
                 let mut acc = PairSums::default();
                 for (k, f) in force.iter_mut().enumerate() {
                     let p = base + k;
-                    if slot[p] == u32::MAX {
-                        continue;
+                    if bridge[p] {
+                        apply(
+                            f,
+                            raw[p][0] * rule.factor(fusion[p]),
+                            normal[p],
+                            dist[p],
+                            &mut acc,
+                        );
                     }
-                    let fp = raw[p][0] * rule.factor(fusion[slot[p] as usize]);
-                    let (n, d) = (normal[p], dist[p]);
-                    *f -= n * fp;
-                    acc.tensor += outer(n * fp, n * d);
-                    acc.count += 1;
-                    acc.force_sum += fp;
                 }
                 acc
             })
             .collect();
         PairSums::total(&sums)
+    }
+
+    /// Recount the fusion number of every bridge.
+    fn count_fusion(&mut self, n_spheres: usize, pairs: &Pairs, buf: &PairBuffers) {
+        self.geoms.clear();
+        self.geom_pairs.clear();
+        for p in (0..pairs.len()).filter(|&p| pairs.bridge[p]) {
+            let [_, delta_i, delta_j] = self.raw[p];
+            self.geoms.push(BridgeGeom {
+                i: pairs.i[p],
+                j: pairs.j[p],
+                normal: buf.normal[p],
+                delta_i,
+                delta_j,
+            });
+            self.geom_pairs.push(p as u32);
+        }
+        let m = self.workspace.compute(n_spheres, &self.geoms);
+        for (&p, &m) in self.geom_pairs.iter().zip(m) {
+            self.fusion[p as usize] = m;
+        }
+        self.recount = false;
     }
 
     /// Records of the current bridges (volumes looked up from the table).
@@ -323,8 +398,8 @@ impl Capillary {
         buf: &PairBuffers,
     ) -> Vec<BridgeRecord> {
         let s = &self.settings;
-        (0..pairs.len().min(self.slot.len()))
-            .filter(|&p| self.slot[p] != u32::MAX)
+        (0..pairs.len().min(self.raw.len()))
+            .filter(|&p| pairs.bridge[p])
             .map(|p| {
                 let (i, j) = (pairs.i[p], pairs.j[p]);
                 let (ri, rj) = (state.radius[i as usize], state.radius[j as usize]);
@@ -334,7 +409,7 @@ impl Capillary {
                     .table
                     .lookup(r, u, (d - ri - rj).max(0.0) / r2)
                     .map_or(0.0, |b| b.volume_star * r2 * r2 * r2);
-                let m = self.fusion[self.slot[p] as usize];
+                let m = self.fusion[p];
                 let [force_raw, delta_i, delta_j] = self.raw[p];
                 BridgeRecord {
                     i,

@@ -1,15 +1,24 @@
 //! `sscc bench`: DEM throughput on a packing file, with the per-stage time split.
 //!
 //! The packing is loaded with the default material and run at its state on a fixed
-//! cell (constant volume), after a short warm-up that builds the neighbour list.
+//! cell (constant volume), after a short warm-up that builds the neighbour list. The
+//! timed steps are split into `--repeat` blocks and the fastest block is reported
+//! (the sandbox is shared, so the minimum is the least disturbed figure), with the
+//! median and the CPU time of the process. `--suction` adds liquid bridges at every
+//! pair within its rupture gap (drying initialisation), from a bridge table covering
+//! the packing's radius ratios and dimensionless suctions.
 
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::Instant;
 
+use dem::capillary::CapillarySettings;
+use dem::capillary::fusion::FusionRule;
 use dem::{Material, Packing, SimParams, Simulation, Stage};
 use serde_json::json;
 
 use crate::input_error;
+use crate::units::{Dimension, parse_quantity};
 
 /// Arguments of `sscc bench`.
 #[derive(Debug, clap::Args)]
@@ -23,9 +32,21 @@ pub struct Args {
     /// Steps run before timing.
     #[arg(long, default_value_t = 50)]
     pub warmup: u64,
+    /// Timed blocks the steps are split into; the fastest is reported.
+    #[arg(long, default_value_t = 5)]
+    pub repeat: u64,
     /// Worker threads.
     #[arg(long, default_value_t = 1)]
     pub threads: usize,
+    /// Add liquid bridges at this suction, e.g. "10kPa".
+    #[arg(long)]
+    pub suction: Option<String>,
+    /// Bridge model of the table: young-laplace or toroidal.
+    #[arg(long, default_value = "young-laplace")]
+    pub model: String,
+    /// Surface tension.
+    #[arg(long, default_value = "0.0728N/m")]
+    pub surface_tension: String,
     /// Print one JSON object on stdout.
     #[arg(long)]
     pub json: bool,
@@ -38,10 +59,53 @@ pub fn load_packing(path: &std::path::Path) -> anyhow::Result<Packing> {
     Packing::read_yade_text(&text).map_err(|e| input_error!("{}: {e}", path.display()))
 }
 
+/// CPU time of all threads of this process (s), from /proc (Linux); None elsewhere.
+fn cpu_seconds() -> Option<f64> {
+    let mut ns = 0u64;
+    for task in std::fs::read_dir("/proc/self/task").ok()? {
+        let stat = std::fs::read_to_string(task.ok()?.path().join("schedstat")).ok()?;
+        ns += stat.split_whitespace().next()?.parse::<u64>().ok()?;
+    }
+    Some(ns as f64 * 1e-9)
+}
+
+/// Capillary settings for `suction` with a table covering the packing.
+fn capillary(args: &Args, suction: &str, radii: &[f64]) -> anyhow::Result<CapillarySettings> {
+    let su =
+        parse_quantity(suction, Dimension::Pressure).map_err(|e| input_error!("--suction: {e}"))?;
+    if su.is_nan() || su < 0.0 {
+        return Err(input_error!("--suction must be ≥ 0, got {suction}"));
+    }
+    let gamma = parse_quantity(&args.surface_tension, Dimension::SurfaceTension)
+        .map_err(|e| input_error!("--surface-tension: {e}"))?;
+    let model = match args.model.as_str() {
+        "young-laplace" => bridge::Model::YoungLaplace,
+        "toroidal" => bridge::Model::Toroidal,
+        m => {
+            return Err(input_error!(
+                "--model {m:?}: expected young-laplace or toroidal"
+            ));
+        }
+    };
+    let r_min = radii.iter().copied().fold(f64::INFINITY, f64::min);
+    let r_max = radii.iter().copied().fold(0.0, f64::max);
+    let spec = bridge::TableSpec::new(model, 0.0, r_max / r_min, 1.05 * su * r_max / gamma);
+    let table = crate::tables::load_or_build(&spec, None)?;
+    Ok(CapillarySettings {
+        table: Arc::new(table),
+        gamma,
+        suction: su,
+        rule: FusionRule::Linear,
+        form_within_rupture: true,
+    })
+}
+
 /// Run the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    if args.threads == 0 || args.steps == 0 {
-        return Err(input_error!("--threads and --steps must be at least 1"));
+    if args.threads == 0 || args.steps == 0 || args.repeat == 0 {
+        return Err(input_error!(
+            "--threads, --steps and --repeat must be at least 1"
+        ));
     }
     let packing = load_packing(&args.packing)?;
     let mut sim = Simulation::new(packing, Material::default(), SimParams::default())
@@ -49,18 +113,37 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.threads)
         .build()?;
-    let wall = pool.install(|| {
+    if let Some(su) = &args.suction {
+        let settings = pool.install(|| capillary(&args, su, sim.radii()))?;
+        sim.set_capillary(Some(settings));
+        sim.update_interactions();
+        sim.set_form_within_rupture(false);
+    }
+    let block = args.steps.div_ceil(args.repeat);
+    let (mut blocks, cpu) = pool.install(|| {
         sim.run(args.warmup);
         sim.reset_timers();
-        let start = Instant::now();
-        sim.run(args.steps);
-        start.elapsed().as_secs_f64()
+        let cpu0 = cpu_seconds();
+        let mut blocks = Vec::new();
+        let mut done = 0;
+        while done < args.steps {
+            let n = block.min(args.steps - done);
+            let start = Instant::now();
+            sim.run(n);
+            blocks.push((start.elapsed().as_secs_f64(), n));
+            done += n;
+        }
+        (blocks, cpu0.zip(cpu_seconds()).map(|(a, b)| b - a))
     });
     let n = sim.len();
+    let wall: f64 = blocks.iter().map(|b| b.0).sum();
+    let rate = |(t, k): (f64, u64)| (n as u64 * k) as f64 / t;
+    blocks.sort_by(|a, b| rate(*b).total_cmp(&rate(*a)));
+    let best = rate(blocks[0]);
+    let median = rate(blocks[blocks.len() / 2]);
     let timers = sim.timers();
     let total = timers.total().as_secs_f64();
     let contacts = sim.coordination_number() / 2.0;
-    let rate = (n as u64 * args.steps) as f64 / wall;
     let stages: serde_json::Map<String, serde_json::Value> = Stage::ALL
         .iter()
         .map(|&s| {
@@ -71,26 +154,34 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             )
         })
         .collect();
+    let bridges = sim.bridges().len();
     if args.json {
         let out = json!({
             "particles": n,
             "steps": args.steps,
             "threads": args.threads,
             "wall_seconds": wall,
-            "particle_steps_per_second": rate,
+            "cpu_seconds": cpu,
+            "particle_steps_per_second": best,
+            "particle_steps_per_second_median": median,
+            "particle_steps_per_cpu_second": cpu.map(|c| (n as u64 * args.steps) as f64 / c),
             "contacts_per_particle": contacts,
             "coordination_number": sim.coordination_number(),
             "pairs_per_particle": sim.pair_count() as f64 / n as f64,
+            "bridges_per_particle": 2.0 * bridges as f64 / n as f64,
             "rebuilds": sim.rebuilds(),
             "dt": sim.dt(),
             "mean_stress_kpa": sim.stress().mean_net() / 1e3,
+            "suction_stress_kpa": sim.stress().suction_stress() / 1e3,
             "stages": stages,
         });
         println!("{out}");
     } else {
         println!(
-            "{n} spheres, {} steps on {} thread(s): {wall:.3} s, {rate:.3e} particle-steps/s, {contacts:.2} contacts/particle",
-            args.steps, args.threads
+            "{n} spheres, {} steps on {} thread(s): {wall:.3} s, best {best:.3e} (median {median:.3e}) particle-steps/s, {contacts:.2} contacts/particle, {:.2} bridges/particle",
+            args.steps,
+            args.threads,
+            2.0 * bridges as f64 / n as f64
         );
         for s in Stage::ALL {
             let t = timers.get(s).as_secs_f64();
