@@ -213,6 +213,7 @@ pub struct TableSection<'a> {
     values: &'a [f64],
     n_s: usize,
     d_rupt: f64,
+    inv_d_rupt: f64,
     /// Offsets of the four (r, u*) corners' s-columns in `values`.
     bases: [usize; 4],
     weights: [f64; 4],
@@ -231,7 +232,7 @@ impl TableSection<'_> {
         if d > self.d_rupt || gap_star.is_nan() {
             return None;
         }
-        let s = (1.0 - d / self.d_rupt).max(0.0).sqrt();
+        let s = (1.0 - d * self.inv_d_rupt).max(0.0).sqrt();
         let (s0, _, ts) = linear(s * (self.n_s - 1) as f64, self.n_s);
         let mut out = [0.0; NV];
         for (&base, &c) in self.bases.iter().zip(&self.weights) {
@@ -392,6 +393,7 @@ impl Table {
             values: &self.values,
             n_s: spec.n_s,
             d_rupt,
+            inv_d_rupt: 1.0 / d_rupt,
             bases: [base(r0, u0), base(r0, u1), base(r1, u0), base(r1, u1)],
             weights: [
                 (1.0 - tr) * (1.0 - tu),
