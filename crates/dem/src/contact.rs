@@ -88,11 +88,15 @@ pub fn geometry(pairs: &Pairs, pos: &[DVec3], cell: &Cell, buf: &mut PairBuffers
         .into_par_iter()
         .enumerate()
         .for_each(|(c, (normal, dist))| {
-            let base = c * CHUNK;
-            for k in 0..normal.len() {
-                let p = base + k;
-                let l = pos[pairs.j[p] as usize] + cell.image_offset(pairs.shift[p])
-                    - pos[pairs.i[p] as usize];
+            let range = c * CHUNK..c * CHUNK + normal.len();
+            let (ci, cj, cs) = (
+                &pairs.i[range.clone()],
+                &pairs.j[range.clone()],
+                &pairs.shift[range],
+            );
+            let dist = &mut dist[..ci.len()];
+            for k in 0..ci.len() {
+                let l = pos[cj[k] as usize] + cell.image_offset(cs[k]) - pos[ci[k] as usize];
                 let d = l.length();
                 dist[k] = d;
                 normal[k] = l / d;
@@ -124,13 +128,17 @@ pub fn forces(
         .into_par_iter()
         .enumerate()
         .map(|(c, (shear, force, moment))| {
-            let base = c * CHUNK;
+            let range = c * CHUNK..c * CHUNK + shear.len();
+            // Equal-length chunk slices: indexing them by k needs no bounds checks.
+            let (ci, cj) = (&pi[range.clone()], &pj[range.clone()]);
+            let (cn, cd) = (&normal[range.clone()], &dist[range]);
+            let (force, moment) = (&mut force[..ci.len()], &mut moment[..ci.len()]);
+            let shear = &mut shear[..ci.len()];
             let mut acc = PairSums::default();
-            for k in 0..shear.len() {
-                let p = base + k;
-                let (i, j) = (pi[p] as usize, pj[p] as usize);
+            for k in 0..ci.len() {
+                let (i, j) = (ci[k] as usize, cj[k] as usize);
                 let (ri, rj) = (state.radius[i], state.radius[j]);
-                let (n, d) = (normal[p], dist[p]);
+                let (n, d) = (cn[k], cd[k]);
                 if !touching(ri, rj, d) {
                     shear[k] = DVec3::ZERO;
                     force[k] = DVec3::ZERO;

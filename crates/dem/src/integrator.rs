@@ -49,29 +49,37 @@ pub fn step(state: &mut State, cell: &mut Cell, input: &StepInput) -> f64 {
         .into_par_iter()
         .enumerate()
         .map(|(c, (pos, vel, angvel, force, torque))| {
-            let base = c * CHUNK;
+            let range = c * CHUNK..c * CHUNK + pos.len();
+            // Equal-length chunk slices: indexing them by k needs no bounds checks.
+            let n = pos.len();
+            let (vel, angvel) = (&mut vel[..n], &mut angvel[..n]);
+            let (force, torque) = (&mut force[..n], &mut torque[..n]);
+            let (radius, inv_mass) = (&radius[range.clone()], &inv_mass[range.clone()]);
+            let (inv_inertia, reference) =
+                (&inv_inertia[range.clone()], &input.reference[range.clone()]);
+            let offsets = &input.adjacency.offsets[range.start..=range.end];
             let mut max2 = 0.0f64;
-            for k in 0..pos.len() {
-                let s = base + k;
+            for k in 0..n {
                 let mut f = DVec3::ZERO;
                 let mut m = DVec3::ZERO;
-                for &e in input.adjacency.row(s) {
+                let row = offsets[k] as usize..offsets[k + 1] as usize;
+                for &e in &input.adjacency.entries[row] {
                     let p = (e >> 1) as usize;
                     let fp = input.pair_force[p];
                     f += if e & 1 == 1 { fp } else { -fp };
                     m += input.pair_moment[p];
                 }
-                let t = m * -radius[s];
+                let t = m * -radius[k];
                 force[k] = f;
                 torque[k] = t;
-                let (im, ii) = (inv_mass[s], inv_inertia[s]);
+                let (im, ii) = (inv_mass[k], inv_inertia[k]);
                 let v_now = vel[k] + f * (0.5 * dt * im);
                 vel[k] += cundall(f, v_now, input.damping) * (dt * im);
                 let w_now = angvel[k] + t * (0.5 * dt * ii);
                 angvel[k] += cundall(t, w_now, input.damping) * (dt * ii);
                 let x = (pos[k] + vel[k] * dt) * scale;
                 pos[k] = x;
-                max2 = max2.max((x - input.reference[s] * ref_scale).length_squared());
+                max2 = max2.max((x - reference[k] * ref_scale).length_squared());
             }
             max2
         })

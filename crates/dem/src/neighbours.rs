@@ -72,12 +72,6 @@ impl Adjacency {
         }
         Adjacency { offsets, entries }
     }
-
-    /// Entries of sphere `s`.
-    #[inline]
-    pub fn row(&self, s: usize) -> &[u32] {
-        &self.entries[self.offsets[s] as usize..self.offsets[s + 1] as usize]
-    }
 }
 
 /// Verlet-list bookkeeping: skin, extra range, reference configuration of the last

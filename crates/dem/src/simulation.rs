@@ -267,7 +267,9 @@ impl Simulation {
 
     /// One step: neighbours → geometry → contact → capillary → cell → integration.
     pub fn step(&mut self) {
-        let recount = self.steps.is_multiple_of(self.params.fusion_interval.max(1));
+        let recount = self
+            .steps
+            .is_multiple_of(self.params.fusion_interval.max(1));
         let t = self.interactions(self.dt, recount);
         let diag = self.stress.net_diagonal();
         let stiffness = self.contact_sums.stiffness / self.cell.volume();
