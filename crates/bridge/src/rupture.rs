@@ -9,26 +9,35 @@ use crate::solver::scalar::{brent_max, brent_root};
 use crate::{Bridge, BridgeError};
 
 /// Geometric step of the filling-angle scan that brackets the fold.
-const SCAN_RATIO: f64 = 1.35;
+const SCAN_RATIO: f64 = 1.25;
 /// Tolerance on δ1 (rad) of the fold; D* is flat there, so this is far below what
 /// the gap needs and resolves δ1 to ~1e-6 rad given the solver's noise.
-const FOLD_XTOL: f64 = 1e-9;
+const FOLD_XTOL: f64 = 1e-7;
 /// Tolerance on δ1 (rad) for a gap solve.
 const GAP_XTOL: f64 = 1e-12;
 
 /// The rupture state: the bridge at the maximum of D*(δ1) of `profile`.
 ///
-/// `u_star` only sets the starting point of the scan (the fold's δ1 shrinks roughly like
-/// 1/√u* at high suction).
+/// `u_star` only sets the starting point of the scan: the fold's δ1 is near
+/// 0.6/(1 + u*)^0.55 rad for equal spheres (≈ 1/√u* at high suction), a little larger
+/// on the small sphere of an unequal pair.
 pub fn fold<P>(profile: &P, u_star: f64) -> Result<Bridge, BridgeError>
 where
     P: Fn(f64) -> Result<Bridge, BridgeError>,
 {
     let gap = |d: f64| profile(d).map(|b| b.gap_star);
-    let mut a = (0.12 / (1.0 + u_star).sqrt()).clamp(1e-5, 0.3);
-    let mut fa = gap(a)?;
-    let mut b = a * SCAN_RATIO;
-    let mut fb = gap(b)?;
+    let no_profile = |e: &BridgeError| matches!(e, BridgeError::NoProfile { .. });
+    // Start just below the estimate; large contact angles leave only small filling
+    // angles, so step down while the start has no profile.
+    let mut a = (0.6 / (1.0 + u_star).powf(0.55) / SCAN_RATIO).clamp(1e-5, 1.0);
+    let (mut fa, mut b, mut fb) = loop {
+        let b = a * SCAN_RATIO;
+        match (gap(a), gap(b)) {
+            (Ok(fa), Ok(fb)) => break (fa, b, fb),
+            (Err(e), _) | (_, Err(e)) if !no_profile(&e) || a < 1e-7 => return Err(e),
+            _ => a /= SCAN_RATIO * SCAN_RATIO,
+        }
+    };
     // Walk down until the gap falls towards δ1 → 0 on the left of (a, b).
     while fb < fa {
         if a < 1e-7 {
@@ -41,24 +50,27 @@ where
         a /= SCAN_RATIO;
         fa = gap(a)?;
     }
-    // Walk up until the gap falls again.
-    let mut c = b * SCAN_RATIO;
-    let mut fc = gap(c)?;
-    while fc >= fb {
-        a = b;
-        b = c;
-        fb = fc;
-        c *= SCAN_RATIO;
-        fc = match gap(c) {
-            Ok(v) => v,
-            Err(BridgeError::NoProfile { .. }) => {
+    // Walk up until the gap falls again; near the filling-angle limit halve the step.
+    let mut step = b * (SCAN_RATIO - 1.0);
+    let c = loop {
+        let c = b + step;
+        match gap(c) {
+            Ok(fc) if fc < fb => break c,
+            Ok(fc) => {
+                a = b;
+                b = c;
+                fb = fc;
+                step = b * (SCAN_RATIO - 1.0);
+            }
+            Err(e) if no_profile(&e) && step > 1e-9 * b => step *= 0.5,
+            Err(e) if no_profile(&e) => {
                 return Err(BridgeError::Solver(
                     "rupture search: no maximum of the gap before the filling angle limit".into(),
                 ));
             }
             Err(e) => return Err(e),
-        };
-    }
+        }
+    };
     let (d_max, _) = brent_max(gap, a, b, c, fb, FOLD_XTOL, 100)?;
     profile(d_max)
 }
