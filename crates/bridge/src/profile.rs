@@ -18,8 +18,11 @@ use crate::solver::scalar::brent_root;
 use crate::{Bridge, BridgeError};
 
 /// Relative tolerance of the profile integration (drift of the first integral stays
-/// well below 1e-8 with it).
+/// well below 1e-8 with it: ≤ 2e-10 on the reference rows).
 const RTOL: f64 = 1e-9;
+/// Largest accepted relative drift of the first integral; a profile above it is
+/// integrated again 100× tighter, and is an error if it still drifts.
+pub const MAX_DRIFT: f64 = 1e-8;
 /// Step budget for one profile; reaching it is a solver failure, never silent.
 const MAX_STEPS: usize = 20_000;
 
@@ -91,8 +94,32 @@ fn rhs_psi(y: &State, u_star: f64) -> State {
 /// suction `u_star` and filling angle `delta1` (rad) on the small sphere.
 ///
 /// Inputs are assumed valid (see [`crate::validate`]); a filling angle for which no
-/// profile reaches the large sphere gives [`BridgeError::NoProfile`].
+/// profile reaches the large sphere gives [`BridgeError::NoProfile`]. The drift of the
+/// first integral is held to [`MAX_DRIFT`].
 pub fn young_laplace(r: f64, theta: f64, u_star: f64, delta1: f64) -> Result<Bridge, BridgeError> {
+    let b = integrate(r, theta, u_star, delta1, RTOL)?;
+    if b.drift <= MAX_DRIFT {
+        return Ok(b);
+    }
+    let b = integrate(r, theta, u_star, delta1, 0.01 * RTOL)?;
+    if b.drift <= MAX_DRIFT {
+        Ok(b)
+    } else {
+        Err(BridgeError::Solver(format!(
+            "first-integral drift {:.1e} above {MAX_DRIFT:.0e} at delta1 = {delta1}",
+            b.drift
+        )))
+    }
+}
+
+/// One integration of the profile at relative tolerance `rtol`.
+fn integrate(
+    r: f64,
+    theta: f64,
+    u_star: f64,
+    delta1: f64,
+    rtol: f64,
+) -> Result<Bridge, BridgeError> {
     if !(delta1 > 0.0 && delta1 < PI - theta) {
         return Err(BridgeError::NoProfile { delta1 });
     }
@@ -107,9 +134,9 @@ pub fn young_laplace(r: f64, theta: f64, u_star: f64, delta1: f64) -> Result<Bri
     }
 
     let l = rho0;
-    let tol = 1e-10;
+    let tol = 0.1 * rtol;
     let ode = Dp54::<7> {
-        rtol: RTOL,
+        rtol,
         atol: [
             tol * l,
             tol * l,
