@@ -24,15 +24,14 @@ fn median(v: &mut [f64]) -> f64 {
     v[v.len() / 2]
 }
 
-#[test]
-fn random_queries_match_direct_solves() {
-    let t = table();
+/// Max and median relative errors of F* and V*, and the max of D*_rupt, over `n` random
+/// queries: log-uniform r, u* = 0 for 5 %, else log-uniform in [1e-3, u*_max], gaps
+/// uniform below the rupture gap.
+fn query_errors(t: &Table, n: usize, seed: u64) -> [f64; 5] {
     let s = *t.spec();
-    let mut rng = ChaCha8Rng::seed_from_u64(2026);
-    let n = 10_000;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (mut ef, mut ev, mut ed) = (Vec::with_capacity(n), Vec::with_capacity(n), 0.0f64);
     for i in 0..n {
-        // log-uniform r, u* = 0 for 5 % of the queries, else log-uniform in [1e-3, u*_max].
         let r = (rng.random::<f64>() * s.r_max.ln()).exp();
         let u = if i % 20 == 0 {
             0.0
@@ -41,8 +40,8 @@ fn random_queries_match_direct_solves() {
         };
         let rupt = rupture(s.model, r, s.theta, u).unwrap();
         ed = ed.max((t.rupture_gap_star(r, u) / rupt.gap_star - 1.0).abs());
-        // Gaps uniform in [0, D*_rupt); the last 1e-6 of the range is left to the
-        // rupture-placement check (the table's D*_rupt is good to ~1e-6).
+        // The last 1e-6 of the gap range is left to the rupture-placement check (the
+        // table's D*_rupt is good to ~1e-6).
         let gap = rng.random::<f64>() * rupt.gap_star * (1.0 - 1e-6);
         let exact = bridge_at_gap(s.model, r, s.theta, u, gap)
             .unwrap()
@@ -53,13 +52,34 @@ fn random_queries_match_direct_solves() {
         ef.push((tb.force_star / exact.force_star - 1.0).abs());
         ev.push((tb.volume_star / exact.volume_star - 1.0).abs());
     }
-    let (fmax, vmax) = (
-        ef.iter().cloned().fold(0.0, f64::max),
-        ev.iter().cloned().fold(0.0, f64::max),
-    );
-    let (fmed, vmed) = (median(&mut ef), median(&mut ev));
+    let fmax = ef.iter().cloned().fold(0.0, f64::max);
+    let vmax = ev.iter().cloned().fold(0.0, f64::max);
+    [fmax, median(&mut ef), vmax, median(&mut ev), ed]
+}
+
+#[test]
+fn random_queries_match_direct_solves() {
+    let t = table();
+    let s = t.spec();
+    let [fmax, fmed, vmax, vmed, ed] = query_errors(t, 10_000, 2026);
     println!(
-        "{n} queries, table {}×{}×{}: F* max {fmax:.2e} median {fmed:.2e}; V* max {vmax:.2e} median {vmed:.2e}; D*_rupt max {ed:.1e}",
+        "10000 queries, table {}×{}×{}: F* max {fmax:.2e} median {fmed:.2e}; V* max {vmax:.2e} median {vmed:.2e}; D*_rupt max {ed:.1e}",
+        s.n_r, s.n_u, s.n_s
+    );
+    assert!(fmax <= 5e-3 && vmax <= 5e-3);
+    assert!(ed <= 1e-5);
+}
+
+/// The default spec (θ = 0, r ≤ 10, u* ≤ 1000): `cargo test --release -p bridge --test
+/// table -- --ignored --nocapture` (about 10 s on 2 cores).
+#[test]
+#[ignore = "builds the full default table; run with --ignored"]
+fn default_table_matches_direct_solves() {
+    let t = Table::build(&TableSpec::default()).unwrap();
+    let s = t.spec();
+    let [fmax, fmed, vmax, vmed, ed] = query_errors(&t, 10_000, 7);
+    println!(
+        "10000 queries, default table {}×{}×{}: F* max {fmax:.2e} median {fmed:.2e}; V* max {vmax:.2e} median {vmed:.2e}; D*_rupt max {ed:.1e}",
         s.n_r, s.n_u, s.n_s
     );
     assert!(fmax <= 5e-3 && vmax <= 5e-3);
