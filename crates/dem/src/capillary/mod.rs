@@ -71,15 +71,11 @@ pub struct BridgeRecord {
     pub delta_j: f64,
 }
 
-/// What a pair needs at one suction: its table coordinates, its rupture gap, and the
-/// table values at the two s nodes bracketing its current gap.
+/// The per-step part of a pair's cache: rupture gap, force scale, and F* at the two s
+/// nodes bracketing its current gap.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct PairCache {
-    /// Radius ratio r = R2/R1 and dimensionless suction u* of the pair.
-    r: f64,
-    u: f64,
-    /// D*_rupt and D_rupt (m); NaN when the cache is empty.
-    rupt_star: f64,
+    /// D_rupt (m); NaN when the cache is empty.
     rupt: f64,
     /// 1/D_rupt (1/m), 0 when D_rupt = 0.
     inv_rupt: f64,
@@ -87,27 +83,42 @@ struct PairCache {
     rsum: f64,
     /// 2πγR2 (N): F = F*·scale.
     scale: f64,
-    /// Whether sphere i is the smaller one (δ1 lies on it).
-    i_small: bool,
     /// Lower s node of the segment, `u32::MAX` when not cached.
     node: u32,
-    /// (F*, δ1, δ2) at nodes `node` and `node + 1`.
-    lo: [f64; 3],
-    hi: [f64; 3],
+    /// F* at nodes `node` and `node + 1`.
+    force: [f64; 2],
 }
 
 const EMPTY: PairCache = PairCache {
-    r: 1.0,
-    u: 0.0,
-    rupt_star: f64::NAN,
     rupt: f64::NAN,
     inv_rupt: 0.0,
     rsum: 0.0,
     scale: 0.0,
-    i_small: true,
     node: u32::MAX,
-    lo: [0.0; 3],
-    hi: [0.0; 3],
+    force: [0.0; 2],
+};
+
+/// The rarely used part of a pair's cache: table coordinates and filling angles at the
+/// segment's nodes (for fusion recounts and records).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PairTable {
+    /// Radius ratio r = R2/R1 and dimensionless suction u*.
+    r: f64,
+    u: f64,
+    /// D*_rupt.
+    rupt_star: f64,
+    /// Whether sphere i is the smaller one (δ1 lies on it).
+    i_small: bool,
+    /// (δ1, δ2) at nodes `node` and `node + 1`.
+    delta: [[f64; 2]; 2],
+}
+
+const NO_TABLE: PairTable = PairTable {
+    r: 1.0,
+    u: 0.0,
+    rupt_star: 0.0,
+    i_small: true,
+    delta: [[0.0; 2]; 2],
 };
 
 /// Dimensionless coordinates of a pair: r = R2/R1 ≥ 1, R2, u* = Su·R2/γ.
@@ -126,17 +137,34 @@ fn apply(force: &mut DVec3, fp: f64, n: DVec3, d: f64, acc: &mut PairSums) {
     acc.count += 1;
 }
 
+/// Position of surface gap `gap` on the table's s axis: the segment's lower node and
+/// the weight of its upper node.
+#[inline]
+fn locate(pc: &PairCache, gap: f64, n_s: usize) -> (usize, f64) {
+    let xi = (gap.max(0.0) * pc.inv_rupt).min(1.0);
+    let t = (1.0 - xi).sqrt() * (n_s - 1) as f64;
+    // t ∈ [0, n_s − 1]: the top node belongs to the last segment.
+    let node = (t as usize).min(n_s - 2);
+    (node, t - node as f64)
+}
+
+/// Linear interpolation between `v[0]` and `v[1]`.
+#[inline]
+fn lerp(v: [f64; 2], w: f64) -> f64 {
+    v[0] + w * (v[1] - v[0])
+}
+
 /// Per-pair capillary state: settings, per-pair caches (valid for one suction and one
 /// pair list) and the fusion workspace.
 #[derive(Debug)]
 pub(crate) struct Capillary {
     settings: CapillarySettings,
-    /// Per-pair cache, parallel to the pair list.
+    /// Per-pair caches, parallel to the pair list.
     cache: Vec<PairCache>,
-    /// Raw force F (N) and filling angles on i and j, per pair (valid where bridged).
-    raw: Vec<[f64; 3]>,
-    /// Fusion number per pair (valid where bridged).
+    tables: Vec<PairTable>,
+    /// Fusion number per pair and its force factor F'/F (valid where bridged).
     fusion: Vec<u32>,
+    factor: Vec<f64>,
     /// Fusion numbers must be recounted at the next evaluation.
     recount: bool,
     geoms: Vec<BridgeGeom>,
@@ -150,8 +178,9 @@ impl Clone for Capillary {
         Capillary {
             settings: self.settings.clone(),
             cache: self.cache.clone(),
-            raw: self.raw.clone(),
+            tables: self.tables.clone(),
             fusion: self.fusion.clone(),
+            factor: self.factor.clone(),
             recount: self.recount,
             geoms: Vec::new(),
             geom_pairs: Vec::new(),
@@ -165,8 +194,9 @@ impl Capillary {
         Capillary {
             settings,
             cache: Vec::new(),
-            raw: Vec::new(),
+            tables: Vec::new(),
             fusion: Vec::new(),
+            factor: Vec::new(),
             recount: true,
             geoms: Vec::new(),
             geom_pairs: Vec::new(),
@@ -197,9 +227,12 @@ impl Capillary {
     pub(crate) fn invalidate(&mut self, n_pairs: usize) {
         self.cache.clear();
         self.cache.resize(n_pairs, EMPTY);
-        self.raw.resize(n_pairs, [0.0; 3]);
+        self.tables.clear();
+        self.tables.resize(n_pairs, NO_TABLE);
         self.fusion.clear();
         self.fusion.resize(n_pairs, 0);
+        self.factor.clear();
+        self.factor.resize(n_pairs, 1.0);
         self.recount = true;
     }
 
@@ -246,16 +279,16 @@ impl Capillary {
         let (pi, pj) = (&pairs.i, &pairs.j);
         let (normal, dist) = (&buf.normal, &buf.dist);
         let radius = &state.radius;
-        let (fusion, rule) = (&self.fusion, settings.rule);
+        let factor = &self.factor;
         let parts: Vec<(bool, PairSums)> = (
             pairs.bridge.par_chunks_mut(CHUNK),
             self.cache.par_chunks_mut(CHUNK),
-            self.raw.par_chunks_mut(CHUNK),
+            self.tables.par_chunks_mut(CHUNK),
             buf.force.par_chunks_mut(CHUNK),
         )
             .into_par_iter()
             .enumerate()
-            .map(|(c, (bridge, cache, raw, force))| {
+            .map(|(c, (bridge, cache, tables, force))| {
                 let base = c * CHUNK;
                 let mut formed = false;
                 let mut acc = PairSums::default();
@@ -264,27 +297,27 @@ impl Capillary {
                     let d = dist[p];
                     let was = bridge[k];
                     let pc = &mut cache[k];
-                    if !was && pc.rupt.is_nan() {
-                        let (ri, rj) = (radius[pi[p] as usize], radius[pj[p] as usize]);
-                        if !(settings.form_within_rupture || touching(ri, rj, d)) {
-                            continue;
-                        }
-                    }
                     if pc.rupt.is_nan() {
                         let (ri, rj) = (radius[pi[p] as usize], radius[pj[p] as usize]);
+                        if !(was || settings.form_within_rupture || touching(ri, rj, d)) {
+                            continue;
+                        }
                         let (r, r2, u) = pair_coords(ri, rj, settings.suction, settings.gamma);
                         let rupt_star = table.rupture_gap_star(r, u);
                         let rupt = rupt_star * r2;
                         *pc = PairCache {
-                            r,
-                            u,
-                            rupt_star,
                             rupt,
                             inv_rupt: if rupt > 0.0 { 1.0 / rupt } else { 0.0 },
                             rsum: ri + rj,
                             scale: std::f64::consts::TAU * settings.gamma * r2,
-                            i_small: ri <= rj,
                             ..EMPTY
+                        };
+                        tables[k] = PairTable {
+                            r,
+                            u,
+                            rupt_star,
+                            i_small: ri <= rj,
+                            ..NO_TABLE
                         };
                     }
                     let gap = d - pc.rsum;
@@ -296,38 +329,23 @@ impl Capillary {
                     if !now {
                         continue;
                     }
-                    // Position on the table's s axis and the bracketing nodes.
-                    let xi = (gap.max(0.0) * pc.inv_rupt).min(1.0);
-                    let t = (1.0 - xi).sqrt() * (n_s - 1) as f64;
-                    let node = (t as usize).min(n_s - 2);
+                    let (node, w) = locate(pc, gap, n_s);
                     if pc.node != node as u32 {
-                        let at = |m: usize| -> [f64; 3] {
+                        let pt = &mut tables[k];
+                        let at = |m: usize| {
                             let s = m as f64 / (n_s - 1) as f64;
-                            let b = table
-                                .lookup(pc.r, pc.u, pc.rupt_star * (1.0 - s * s))
-                                .unwrap_or_else(|| table.rupture_state(pc.r, pc.u));
-                            [b.force_star, b.delta1, b.delta2]
+                            table
+                                .lookup(pt.r, pt.u, pt.rupt_star * (1.0 - s * s))
+                                .unwrap_or_else(|| table.rupture_state(pt.r, pt.u))
                         };
+                        let (lo, hi) = (at(node), at(node + 1));
                         pc.node = node as u32;
-                        pc.lo = at(node);
-                        pc.hi = at(node + 1);
+                        pc.force = [lo.force_star, hi.force_star];
+                        pt.delta = [[lo.delta1, hi.delta1], [lo.delta2, hi.delta2]];
                     }
-                    let w = t - node as f64;
-                    let v = [0, 1, 2].map(|q| pc.lo[q] + w * (pc.hi[q] - pc.lo[q]));
-                    let f = v[0] * pc.scale;
-                    raw[k] = if pc.i_small {
-                        [f, v[1], v[2]]
-                    } else {
-                        [f, v[2], v[1]]
-                    };
                     if !exact {
-                        apply(
-                            &mut force[k],
-                            f * rule.factor(fusion[p]),
-                            normal[p],
-                            d,
-                            &mut acc,
-                        );
+                        let f = lerp(pc.force, w) * pc.scale;
+                        apply(&mut force[k], f * factor[p], normal[p], d, &mut acc);
                     }
                 }
                 (formed, acc)
@@ -342,7 +360,7 @@ impl Capillary {
             return PairSums::total(&sums);
         }
         self.count_fusion(state.len(), pairs, buf);
-        let (fusion, raw, bridge) = (&self.fusion, &self.raw, &pairs.bridge);
+        let (factor, cache, bridge) = (&self.factor, &self.cache, &pairs.bridge);
         let sums: Vec<PairSums> = buf
             .force
             .par_chunks_mut(CHUNK)
@@ -353,13 +371,9 @@ impl Capillary {
                 for (k, f) in force.iter_mut().enumerate() {
                     let p = base + k;
                     if bridge[p] {
-                        apply(
-                            f,
-                            raw[p][0] * rule.factor(fusion[p]),
-                            normal[p],
-                            dist[p],
-                            &mut acc,
-                        );
+                        let (_, w) = locate(&cache[p], dist[p] - cache[p].rsum, n_s);
+                        let fp = lerp(cache[p].force, w) * cache[p].scale;
+                        apply(f, fp * factor[p], normal[p], dist[p], &mut acc);
                     }
                 }
                 acc
@@ -368,13 +382,24 @@ impl Capillary {
         PairSums::total(&sums)
     }
 
+    /// Raw force F (N) and filling angles on i and j of bridged pair `p` at centre
+    /// distance `d`.
+    fn evaluate(&self, p: usize, d: f64) -> (f64, f64, f64) {
+        let (pc, pt) = (&self.cache[p], &self.tables[p]);
+        let (_, w) = locate(pc, d - pc.rsum, self.settings.table.spec().n_s);
+        let (d1, d2) = (lerp(pt.delta[0], w), lerp(pt.delta[1], w));
+        let f = lerp(pc.force, w) * pc.scale;
+        if pt.i_small { (f, d1, d2) } else { (f, d2, d1) }
+    }
+
     /// Recount the fusion number of every bridge.
     fn count_fusion(&mut self, n_spheres: usize, pairs: &Pairs, buf: &PairBuffers) {
-        self.geoms.clear();
+        let mut geoms = std::mem::take(&mut self.geoms);
+        geoms.clear();
         self.geom_pairs.clear();
         for p in (0..pairs.len()).filter(|&p| pairs.bridge[p]) {
-            let [_, delta_i, delta_j] = self.raw[p];
-            self.geoms.push(BridgeGeom {
+            let (_, delta_i, delta_j) = self.evaluate(p, buf.dist[p]);
+            geoms.push(BridgeGeom {
                 i: pairs.i[p],
                 j: pairs.j[p],
                 normal: buf.normal[p],
@@ -383,10 +408,12 @@ impl Capillary {
             });
             self.geom_pairs.push(p as u32);
         }
-        let m = self.workspace.compute(n_spheres, &self.geoms);
+        let m = self.workspace.compute(n_spheres, &geoms);
         for (&p, &m) in self.geom_pairs.iter().zip(m) {
             self.fusion[p as usize] = m;
+            self.factor[p as usize] = self.settings.rule.factor(m);
         }
+        self.geoms = geoms;
         self.recount = false;
     }
 
@@ -398,7 +425,7 @@ impl Capillary {
         buf: &PairBuffers,
     ) -> Vec<BridgeRecord> {
         let s = &self.settings;
-        (0..pairs.len().min(self.raw.len()))
+        (0..pairs.len().min(self.cache.len()))
             .filter(|&p| pairs.bridge[p])
             .map(|p| {
                 let (i, j) = (pairs.i[p], pairs.j[p]);
@@ -410,7 +437,7 @@ impl Capillary {
                     .lookup(r, u, (d - ri - rj).max(0.0) / r2)
                     .map_or(0.0, |b| b.volume_star * r2 * r2 * r2);
                 let m = self.fusion[p];
-                let [force_raw, delta_i, delta_j] = self.raw[p];
+                let (force_raw, delta_i, delta_j) = self.evaluate(p, d);
                 BridgeRecord {
                     i,
                     j,
