@@ -18,6 +18,8 @@ from yade import pack
 packing, steps, suction = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
 sp = pack.SpherePack()
 sp.load(packing)
+# Yade 2023.02a reads the ##PERIODIC:: cell size but leaves isPeriodic False.
+sp.isPeriodic = sp.cellSize != Vector3.Zero
 mat = O.materials.append(FrictMat(young=50e6, poisson=0.4, density=2650, frictionAngle=radians(30)))
 sp.toSimulation(material=mat)
 n = len(O.bodies)

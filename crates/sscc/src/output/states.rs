@@ -42,7 +42,9 @@ pub struct StateRecord {
     pub converged: bool,
     /// Number of liquid bridges.
     pub bridges: usize,
-    /// Water volume V_w (mm³).
+    /// Liquid volume of the pendular bridges ΣV_m (mm³).
+    pub bridge_volume_mm3: f64,
+    /// Water volume V_w (mm³): ΣV_m plus the pore water of the paper's Eq. 1.
     pub water_volume_mm3: f64,
     /// Capillary stress tensor components (kPa, positive for attraction).
     pub sigma_cap_xx_kpa: f64,

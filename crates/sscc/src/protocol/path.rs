@@ -93,6 +93,7 @@ pub fn measure(
         unbalanced_force: sim.unbalanced_force_ratio(),
         converged,
         bridges: nb,
+        bridge_volume_mm3: vm * 1e9,
         water_volume_mm3: vw * 1e9,
         sigma_cap_xx_kpa: cap.x_axis.x * kpa,
         sigma_cap_yy_kpa: cap.y_axis.y * kpa,

@@ -2,7 +2,7 @@
 //! to the confining net stress (with the compaction friction, then the material
 //! friction); and the bridge table the sample's radius ratios and suctions need.
 
-use crate::config::{Config, LatticeKind, PsdCfg};
+use crate::config::{Config, LatticeKind, PathControl, PsdCfg};
 use crate::input_error;
 use anyhow::{Context, Result};
 use dem::generate::CompressSpec;
@@ -82,8 +82,13 @@ pub fn prepare(cfg: &Config) -> Result<Simulation> {
     let packing = if let Some(file) = &s.packing {
         let text = std::fs::read_to_string(file)
             .map_err(|e| input_error!("sample.packing = {file:?}: {e}"))?;
-        Packing::read_yade_text(&text)
-            .map_err(|e| input_error!("sample.packing = {file:?}: {e}"))?
+        let packing = Packing::read_yade_text(&text)
+            .map_err(|e| input_error!("sample.packing = {file:?}: {e}"))?;
+        if cfg.path.control == PathControl::Frozen {
+            // Frozen geometry means the file's geometry, exactly: no re-compression.
+            return Ok(Simulation::new(packing, material, params)?);
+        }
+        packing
     } else {
         let psd = psd(s.psd.as_ref().context("sample.psd")?);
         let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
