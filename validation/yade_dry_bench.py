@@ -1,0 +1,48 @@
+# Dry DEM throughput of Yade on the same periodic packing as `sscc bench`.
+#
+#   sscc pack --particles 10000 --diameter-range 0.8,1.2mm --stress 100kPa --seed 1 --out dense.txt
+#   yade -j1 -n -x validation/yade_dry_bench.py dense.txt 2000
+#   sscc bench --packing dense.txt --steps 2000 --threads 1
+#
+# The paper's contact law (Yade's FrictMat: k_n = 2E·R1R2/(R1+R2), k_s = poisson·k_n with
+# "poisson" = α = 0.4, friction 30°), Cundall local damping 0.2, fixed periodic cell,
+# time step 0.3 of the P-wave step. Prints one JSON line.
+import json
+import sys
+import time
+
+from yade import pack
+
+packing, steps = sys.argv[1], int(sys.argv[2])
+sp = pack.SpherePack()
+sp.load(packing)
+# Yade 2023.02a reads the ##PERIODIC:: cell size but leaves isPeriodic False.
+sp.isPeriodic = sp.cellSize != Vector3.Zero
+mat = O.materials.append(FrictMat(young=50e6, poisson=0.4, density=2650, frictionAngle=radians(30)))
+sp.toSimulation(material=mat)
+n = len(O.bodies)
+O.engines = [
+    ForceResetter(),
+    InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=-0.1),
+    InteractionLoop(
+        [Ig2_Sphere_Sphere_ScGeom()],
+        [Ip2_FrictMat_FrictMat_FrictPhys()],
+        [Law2_ScGeom_FrictPhys_CundallStrack()],
+    ),
+    NewtonIntegrator(damping=0.2),
+]
+O.dt = 0.3 * PWaveTimeStep()
+O.run(100, True)  # warm-up: collider, interactions
+start = time.time()
+O.run(steps, True)
+wall = time.time() - start
+contacts = sum(1 for i in O.interactions if i.isReal)
+print(json.dumps({
+    "code": "yade " + version,
+    "particles": n,
+    "steps": steps,
+    "threads": O.numThreads,
+    "wall_seconds": wall,
+    "particle_steps_per_second": n * steps / wall,
+    "contacts_per_particle": contacts / n,
+}))
