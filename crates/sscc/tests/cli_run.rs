@@ -1,0 +1,112 @@
+//! `sscc run` and `sscc lattice` reject bad input before any work starts: one clear
+//! message naming the file, line or flag, exit code 2, and no output folder.
+
+use std::process::Command;
+
+const GOOD: &str = r#"
+[sample]
+particles = 50
+psd = { kind = "uniform", d_min = "0.045 mm", d_max = "0.055 mm" }
+net_stress = "20 kPa"
+[path]
+suctions = ["1 kPa", "10 kPa"]
+"#;
+
+fn run_config(text: &str) -> (i32, String, bool) {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("bad.toml");
+    std::fs::write(&cfg, text).unwrap();
+    let out = dir.path().join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_sscc"))
+        .args(["run", cfg.to_str().unwrap(), "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    (
+        o.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+        out.exists(),
+    )
+}
+
+#[test]
+fn bad_configs_exit_2_naming_the_problem() {
+    let cases = [
+        (
+            GOOD.replace("net_stress", "net_strss"),
+            vec!["bad.toml", "line 5", "net_strss"],
+        ),
+        (
+            GOOD.replace("\"20 kPa\"", "\"20 parsec\""),
+            vec!["bad.toml", "line 5", "20 parsec"],
+        ),
+        (
+            GOOD.replace("\"10 kPa\"", "\"-10 kPa\""),
+            vec!["path.suctions[1]", "≥ 0"],
+        ),
+        (
+            GOOD.replace("[\"1 kPa\", \"10 kPa\"]", "[]"),
+            vec!["path.suctions is empty"],
+        ),
+        (
+            GOOD.replace("\"10 kPa\"", "\"10 GPa\""),
+            vec!["tables' range"],
+        ),
+        (
+            GOOD.replace("particles = 50", "particles = 0"),
+            vec!["sample.particles = 0"],
+        ),
+    ];
+    for (text, needles) in cases {
+        let (code, err, made_output) = run_config(&text);
+        assert_eq!(code, 2, "{err}");
+        for n in needles {
+            assert!(err.contains(n), "{n:?} missing from: {err}");
+        }
+        assert!(
+            !made_output,
+            "an output folder was created before the error: {err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}
+
+#[test]
+fn a_missing_config_file_exits_2() {
+    let o = Command::new(env!("CARGO_BIN_EXE_sscc"))
+        .args(["run", "/nonexistent/x.toml"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("/nonexistent/x.toml"));
+}
+
+#[test]
+fn lattice_rejects_bad_flags_with_exit_2() {
+    let dir = tempfile::tempdir().unwrap();
+    for (flag, value, needle) in [
+        ("--suctions", "1,-2kPa", "≥ 0"),
+        ("--suctions", "1,2,parsec", "--suctions"),
+        ("--radius", "-1mm", "radius"),
+    ] {
+        let mut args = vec![
+            "lattice",
+            "--packing",
+            "simple-cubic",
+            "--radius",
+            "0.01mm",
+            "--suctions",
+            "1,10kPa",
+            "--out",
+            dir.path().to_str().unwrap(),
+        ];
+        let k = args.iter().position(|a| *a == flag).unwrap();
+        args[k + 1] = value;
+        let o = Command::new(env!("CARGO_BIN_EXE_sscc"))
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}: {err}");
+        assert!(err.contains(needle), "{flag} {value}: {err}");
+    }
+}
