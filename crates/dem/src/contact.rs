@@ -51,10 +51,17 @@ pub struct PairBuffers {
     pub normal: Vec<DVec3>,
     /// Centre distance |l| (m).
     pub dist: Vec<f64>,
+    /// Force and moment of each pair, side by side for the gather.
+    pub load: Vec<PairLoad>,
+}
+
+/// What a pair exerts: the integrator reads both halves for each of its spheres.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PairLoad {
     /// Total force on j (contact + capillary), −force on i (N).
-    pub force: Vec<DVec3>,
+    pub force: DVec3,
     /// n × F_s: the torque on each sphere is −r·(n × F_s).
-    pub moment: Vec<DVec3>,
+    pub moment: DVec3,
 }
 
 impl PairBuffers {
@@ -62,8 +69,7 @@ impl PairBuffers {
     pub fn resize(&mut self, n: usize) {
         self.normal.resize(n, DVec3::ZERO);
         self.dist.resize(n, 0.0);
-        self.force.resize(n, DVec3::ZERO);
-        self.moment.resize(n, DVec3::ZERO);
+        self.load.resize(n, PairLoad::default());
     }
 }
 
@@ -122,17 +128,16 @@ pub fn forces(
     let (normal, dist) = (&buf.normal, &buf.dist);
     let sums: Vec<PairSums> = (
         pairs.shear.par_chunks_mut(CHUNK),
-        buf.force.par_chunks_mut(CHUNK),
-        buf.moment.par_chunks_mut(CHUNK),
+        buf.load.par_chunks_mut(CHUNK),
     )
         .into_par_iter()
         .enumerate()
-        .map(|(c, (shear, force, moment))| {
+        .map(|(c, (shear, load))| {
             let range = c * CHUNK..c * CHUNK + shear.len();
             // Equal-length chunk slices: indexing them by k needs no bounds checks.
             let (ci, cj) = (&pi[range.clone()], &pj[range.clone()]);
             let (cn, cd) = (&normal[range.clone()], &dist[range]);
-            let (force, moment) = (&mut force[..ci.len()], &mut moment[..ci.len()]);
+            let load = &mut load[..ci.len()];
             let shear = &mut shear[..ci.len()];
             let mut acc = PairSums::default();
             for k in 0..ci.len() {
@@ -141,8 +146,7 @@ pub fn forces(
                 let (n, d) = (cn[k], cd[k]);
                 if !touching(ri, rj, d) {
                     shear[k] = DVec3::ZERO;
-                    force[k] = DVec3::ZERO;
-                    moment[k] = DVec3::ZERO;
+                    load[k] = PairLoad::default();
                     continue;
                 }
                 let kn = law.normal_stiffness(ri, rj);
@@ -163,8 +167,10 @@ pub fn forces(
                 }
                 shear[k] = fs;
                 let f = n * fn_ + fs;
-                force[k] = f;
-                moment[k] = n.cross(fs);
+                load[k] = PairLoad {
+                    force: f,
+                    moment: n.cross(fs),
+                };
                 acc.add_pair(f, n, d, kn);
             }
             acc

@@ -5,6 +5,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::cell::Cell;
+use crate::contact::PairLoad;
 use crate::damping::cundall;
 use crate::neighbours::Adjacency;
 use crate::par::CHUNK;
@@ -19,10 +20,8 @@ pub struct StepInput<'a> {
     pub damping: f64,
     /// Per-sphere pair entries.
     pub adjacency: &'a Adjacency,
-    /// Total force on j of each pair (N).
-    pub pair_force: &'a [DVec3],
-    /// n × F_s of each pair.
-    pub pair_moment: &'a [DVec3],
+    /// Force (on j) and moment of each pair.
+    pub pair_load: &'a [PairLoad],
     /// Positions at the last neighbour-list build.
     pub reference: &'a [DVec3],
     /// Cell size at the last neighbour-list build.
@@ -65,9 +64,9 @@ pub fn step(state: &mut State, cell: &mut Cell, input: &StepInput) -> f64 {
                 let row = offsets[k] as usize..offsets[k + 1] as usize;
                 for &e in &input.adjacency.entries[row] {
                     let p = (e >> 1) as usize;
-                    let fp = input.pair_force[p];
-                    f += if e & 1 == 1 { fp } else { -fp };
-                    m += input.pair_moment[p];
+                    let load = input.pair_load[p];
+                    f += if e & 1 == 1 { load.force } else { -load.force };
+                    m += load.moment;
                 }
                 let t = m * -radius[k];
                 force[k] = f;

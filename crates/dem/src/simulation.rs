@@ -281,8 +281,7 @@ impl Simulation {
             dt: self.dt,
             damping: self.material.damping,
             adjacency: self.neighbours.adjacency(),
-            pair_force: &self.buf.force,
-            pair_moment: &self.buf.moment,
+            pair_load: &self.buf.load,
             reference,
             reference_size,
         };
@@ -414,9 +413,10 @@ impl Simulation {
         let resultant = self.state.force.iter().map(|f| f.length()).sum::<f64>() / n;
         let (count, total) = self
             .buf
-            .force
+            .load
             .iter()
-            .filter(|f| **f != DVec3::ZERO)
+            .map(|l| l.force)
+            .filter(|f| *f != DVec3::ZERO)
             .fold((0usize, 0.0), |(c, t), f| (c + 1, t + f.length()));
         if count == 0 || total == 0.0 {
             return f64::INFINITY;
@@ -436,7 +436,7 @@ impl Simulation {
                     j,
                     normal: self.buf.normal[p],
                     overlap: ri + rj - d,
-                    force: self.buf.force[p],
+                    force: self.buf.load[p].force,
                 })
             })
             .collect()

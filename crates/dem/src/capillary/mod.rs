@@ -22,7 +22,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use crate::contact::{PairBuffers, gap_touches, touching};
+use crate::contact::{PairBuffers, PairLoad, gap_touches, touching};
 use crate::neighbours::Pairs;
 use crate::par::CHUNK;
 use crate::state::State;
@@ -129,10 +129,10 @@ fn pair_coords(ri: f64, rj: f64, suction: f64, gamma: f64) -> (f64, f64, f64) {
 }
 
 /// Add an attractive bridge force `fp` (N) along the branch (unit normal `n`, centre
-/// distance `d`) to the force on j, and its term to the capillary stress sums.
+/// distance `d`) to the pair's force on j, and its term to the capillary stress sums.
 #[inline]
-fn apply(force: &mut DVec3, fp: f64, n: DVec3, d: f64, acc: &mut PairSums) {
-    *force -= n * fp;
+fn apply(load: &mut PairLoad, fp: f64, n: DVec3, d: f64, acc: &mut PairSums) {
+    load.force -= n * fp;
     acc.tensor += outer(n * fp, n * d);
     acc.count += 1;
 }
@@ -284,7 +284,7 @@ impl Capillary {
             pairs.bridge.par_chunks_mut(CHUNK),
             self.cache.par_chunks_mut(CHUNK),
             self.tables.par_chunks_mut(CHUNK),
-            buf.force.par_chunks_mut(CHUNK),
+            buf.load.par_chunks_mut(CHUNK),
         )
             .into_par_iter()
             .enumerate()
@@ -362,7 +362,7 @@ impl Capillary {
         self.count_fusion(state.len(), pairs, buf);
         let (factor, cache, bridge) = (&self.factor, &self.cache, &pairs.bridge);
         let sums: Vec<PairSums> = buf
-            .force
+            .load
             .par_chunks_mut(CHUNK)
             .enumerate()
             .map(|(c, force)| {
