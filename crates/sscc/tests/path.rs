@@ -64,6 +64,41 @@ fn drying_and_wetting_differ_at_the_same_suction() {
 }
 
 #[test]
+fn constant_volume_holds_the_cell_and_net_stress_holds_the_stress() {
+    let suctions = r#""2 kPa", "50 kPa""#;
+    let run = |control: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let cfg = Config::parse(&small("drying", control, suctions, 200), "test").unwrap();
+        execute(&cfg, dir.path(), "test").unwrap().states
+    };
+    let cv = run("constant-volume");
+    assert!(
+        cv.iter().all(|s| s.converged),
+        "constant volume did not converge"
+    );
+    // The cell does not move: the porosity is the prepared one at every state.
+    assert!(
+        (cv[0].porosity - cv[1].porosity).abs() < 1e-12,
+        "{} vs {}",
+        cv[0].porosity,
+        cv[1].porosity
+    );
+    let ns = run("net-stress");
+    for s in &ns {
+        // The servo holds the net stress (contact − capillary) at 20 kPa within 1 %, so
+        // the skeleton carries σ' = net + σ_s.
+        assert!(
+            (s.net_stress_kpa / 20.0 - 1.0).abs() < 0.01,
+            "net {} kPa",
+            s.net_stress_kpa
+        );
+        let sigma_eff = s.net_stress_kpa + s.suction_stress_kpa;
+        assert!((s.effective_stress_kpa - sigma_eff).abs() < 1e-6 * sigma_eff.max(1.0));
+    }
+    assert!(ns[1].suction_stress_kpa > ns[0].suction_stress_kpa);
+}
+
+#[test]
 fn an_interrupted_run_keeps_its_finished_states() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("run.toml");
