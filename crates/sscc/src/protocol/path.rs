@@ -173,6 +173,9 @@ pub fn run_path(
                         bar.set_message(format!("unbalanced {:.1e}", p.unbalanced));
                     });
                 bar.finish_and_clear();
+                // Measure on an exact evaluation of the final geometry (the step may
+                // reuse fusion numbers between recounts).
+                sim.update_interactions();
                 (rep.steps, rep.converged)
             }
         };
