@@ -45,3 +45,73 @@ fn compression_of_1000_spheres_reaches_100_kpa_within_1_percent() {
     }
     assert!(sim.unbalanced_force_ratio() <= 1e-3);
 }
+
+fn small_sample(stress: f64) -> dem::Simulation {
+    let d = Psd::Uniform {
+        d_min: 0.8e-3,
+        d_max: 1.2e-3,
+    }
+    .sample_seeded(300, 5)
+    .unwrap();
+    let radii: Vec<f64> = d.iter().map(|d| d / 2.0).collect();
+    let loose = random_loose(&radii, cubic_cell(&radii, 0.3), 5).unwrap();
+    let spec = CompressSpec {
+        stress,
+        ..CompressSpec::default()
+    };
+    let (sim, report) = compress(
+        loose,
+        Material::default(),
+        SimParams::default(),
+        &spec,
+        |_, _| {},
+    )
+    .unwrap();
+    assert!(report.converged());
+    sim
+}
+
+#[test]
+fn per_axis_servo_reaches_each_target() {
+    let mut sim = small_sample(50e3);
+    let target = glam::DVec3::new(50e3, 50e3, 80e3);
+    let report = sim.run_to_equilibrium(
+        &dem::Control::AxialStress(target),
+        &dem::Equilibrium::default(),
+        300_000,
+        |_| {},
+    );
+    assert!(report.converged, "{report:?}");
+    let s = sim.stress().net_diagonal();
+    for k in 0..3 {
+        assert!(
+            (s[k] - target[k]).abs() <= 0.01 * target[k],
+            "axis {k}: {s}"
+        );
+    }
+}
+
+#[test]
+fn strain_control_follows_the_imposed_rate_and_fixed_cell_holds() {
+    let mut sim = small_sample(50e3);
+    let l0 = sim.cell().size;
+    let rate = glam::DVec3::new(-0.5, 0.0, 0.25);
+    sim.set_control(dem::Control::StrainRate(rate));
+    sim.run(200);
+    let expected = l0 * (glam::DVec3::ONE + rate * sim.dt()).powf(200.0);
+    assert!((sim.cell().size - expected).abs().max_element() < 1e-12 * l0.x);
+    sim.set_control(dem::Control::FixedCell);
+    let l1 = sim.cell().size;
+    sim.run(100);
+    assert_eq!(sim.cell().size, l1);
+}
+
+#[test]
+fn density_scaling_equalises_the_critical_step() {
+    let radii = [0.5e-3, 1e-3];
+    let st = dem::state::State::new(&[glam::DVec3::ZERO; 2], &radii, 2650.0, true);
+    // m ∝ r with k ∝ r: m/r equal, the largest sphere keeps its true mass.
+    assert!((st.mass[0] / radii[0] - st.mass[1] / radii[1]).abs() < 1e-12 * st.mass[1]);
+    let true_mass = 2650.0 * 4.0 / 3.0 * std::f64::consts::PI * 1e-9;
+    assert!((st.mass[1] - true_mass).abs() < 1e-12 * true_mass);
+}
