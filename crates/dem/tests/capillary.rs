@@ -134,3 +134,30 @@ fn capillary_stress_of_a_periodic_chain() {
     s.run(1);
     assert!(s.state().force.iter().all(|x| x.length() < 1e-9 * f));
 }
+
+#[test]
+fn wet_runs_are_identical_for_one_and_two_threads() {
+    let radii: Vec<f64> = (0..3000)
+        .map(|k| 0.5e-3 * (0.8 + 0.4 * (k % 7) as f64 / 6.0))
+        .collect();
+    let packing =
+        dem::generate::random_loose(&radii, dem::generate::cubic_cell(&radii, 0.3), 9).unwrap();
+    let tab = table(1.5, 200.0);
+    let run = |threads: usize| -> (Vec<DVec3>, usize) {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        pool.install(|| {
+            let mut s = Simulation::new(packing.clone(), Material::default(), SimParams::default())
+                .unwrap();
+            s.set_capillary(Some(settings(&tab, 10e3, false)));
+            s.set_control(dem::Control::StrainRate(DVec3::splat(-20.0)));
+            s.run(400);
+            (s.positions().to_vec(), s.bridges().len())
+        })
+    };
+    let (one, bridges) = run(1);
+    assert!(bridges > 100, "the test must form bridges ({bridges})");
+    assert_eq!(one, run(2).0);
+}
