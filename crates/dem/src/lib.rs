@@ -10,6 +10,21 @@
 //! integration. Per-pair work is done in parallel into pair arrays and gathered per
 //! sphere over a CSR adjacency list, with fixed-size chunks reduced in order, so a run
 //! is bit-for-bit reproducible for a given input, whatever the number of threads.
+//!
+//! Numerical choices (where DESIGN.md is silent):
+//! - time step 0.3·min_i √(m_i/(2E·r_i)) (2E·r_i bounds k_n of any pair of sphere i);
+//!   optional density scaling m_i ∝ r_i;
+//! - spheres count as touching when their gap is below 1e-9·(r_i + r_j), so exactly
+//!   touching lattices keep their contacts (and bridges form there) despite rounding;
+//! - the tangential spring is projected onto the new tangent plane each step, without
+//!   re-normalisation (the loss is second order in the per-step rotation);
+//! - lever arms are the radii; no rolling resistance;
+//! - the servo moves each axis by gain·(σ − σ*)/K per step, K the contact stiffness
+//!   estimate (1/V)Σ k_n n_k² l_k², limited to 2e-4 strain per step;
+//! - the unbalanced-force ratio divides the mean resultant on spheres by the mean force
+//!   over pairs carrying any (contact or capillary) force;
+//! - fusion numbers are recounted every `SimParams::fusion_interval` (50) steps, when a
+//!   bridge forms and at every `update_interactions`.
 
 pub mod capillary;
 pub mod cell;
