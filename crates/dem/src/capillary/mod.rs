@@ -290,11 +290,19 @@ impl Capillary {
             .enumerate()
             .map(|(c, (bridge, cache, tables, force))| {
                 let base = c * CHUNK;
+                // Equal-length chunk slices: indexing them by k needs no bounds checks.
+                let n = bridge.len();
+                let (cd, cn, cf) = (
+                    &dist[base..base + n],
+                    &normal[base..base + n],
+                    &factor[base..base + n],
+                );
+                let (cache, tables, force) = (&mut cache[..n], &mut tables[..n], &mut force[..n]);
                 let mut formed = false;
                 let mut acc = PairSums::default();
-                for k in 0..bridge.len() {
+                for k in 0..n {
                     let p = base + k;
-                    let d = dist[p];
+                    let d = cd[k];
                     let was = bridge[k];
                     let pc = &mut cache[k];
                     if pc.rupt.is_nan() {
@@ -345,7 +353,7 @@ impl Capillary {
                     }
                     if !exact {
                         let f = lerp(pc.force, w) * pc.scale;
-                        apply(&mut force[k], f * factor[p], normal[p], d, &mut acc);
+                        apply(&mut force[k], f * cf[k], cn[k], d, &mut acc);
                     }
                 }
                 (formed, acc)
