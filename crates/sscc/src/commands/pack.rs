@@ -279,6 +279,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "converged": report.converged(),
         "cell_m": sim.cell().size.to_array(),
         "seed": args.seed,
+        "rebuilds": sim.rebuilds(),
+        "stage_seconds": dem::Stage::ALL
+            .iter()
+            .map(|&s| (s.name().to_string(), json!(sim.timers().get(s).as_secs_f64())))
+            .collect::<serde_json::Map<_, _>>(),
         "wall_seconds": start.elapsed().as_secs_f64(),
         "out": args.out.display().to_string(),
         "psd": curve.iter().map(|p| json!({
