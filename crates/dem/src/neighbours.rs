@@ -161,8 +161,9 @@ impl Neighbours {
     }
 
     /// Wrap positions into the cell, rebuild the pair list carrying history over, and
-    /// rebuild the adjacency.
-    pub fn rebuild(&mut self, state: &mut State, cell: &Cell, pairs: &mut Pairs) {
+    /// rebuild the adjacency. Returns, for each new pair, its index in the old list
+    /// (`u32::MAX` for a new pair), so callers can carry their own per-pair data.
+    pub fn rebuild(&mut self, state: &mut State, cell: &Cell, pairs: &mut Pairs) -> Vec<u32> {
         let n = state.len();
         let images: Vec<[i32; 3]> = state
             .pos
@@ -174,13 +175,15 @@ impl Neighbours {
             })
             .collect();
         let fresh = self.search(state, cell);
-        *pairs = carry_history(n, pairs, &images, fresh);
+        let origin = match_old(n, pairs, &images, &fresh);
+        *pairs = carry_history(pairs, &origin, fresh);
         self.adjacency = Adjacency::build(n, pairs);
         self.ref_pos.clone_from(&state.pos);
         self.ref_size = cell.size;
         self.max_disp2 = 0.0;
         self.stale = false;
         self.rebuilds += 1;
+        origin
     }
 
     /// All pairs (i < j, shift) within their cutoff, sorted by (i, j, shift).
@@ -264,14 +267,14 @@ impl Neighbours {
     }
 }
 
-/// The new pair list, with history taken from the old list where (i, j, shift) match;
-/// old shifts are first translated by the images removed when wrapping.
-fn carry_history(
+/// For each new pair, the index of the same (i, j, shift) in the old list or
+/// `u32::MAX`; old shifts are first translated by the images removed when wrapping.
+fn match_old(
     n: usize,
     old: &Pairs,
     images: &[[i32; 3]],
-    fresh: Vec<(u32, u32, [i8; 3])>,
-) -> Pairs {
+    fresh: &[(u32, u32, [i8; 3])],
+) -> Vec<u32> {
     // Old pairs are sorted by i: row starts per sphere.
     let mut start = vec![0usize; n + 1];
     for &i in &old.i {
@@ -287,15 +290,19 @@ fn carry_history(
             [0, 1, 2].map(|k| s[k] as i32 + wj[k] - wi[k])
         })
         .collect();
-    let history: Vec<(DVec3, bool)> = fresh
+    fresh
         .par_iter()
         .map(|&(i, j, s)| {
             let s = s.map(i32::from);
             (start[i as usize]..start[i as usize + 1])
                 .find(|&p| old.j[p] == j && translated[p] == s)
-                .map_or((DVec3::ZERO, false), |p| (old.shear[p], old.bridge[p]))
+                .map_or(u32::MAX, |p| p as u32)
         })
-        .collect();
+        .collect()
+}
+
+/// The new pair list, with history taken from the old pairs given by `origin`.
+fn carry_history(old: &Pairs, origin: &[u32], fresh: Vec<(u32, u32, [i8; 3])>) -> Pairs {
     let mut pairs = Pairs {
         i: Vec::with_capacity(fresh.len()),
         j: Vec::with_capacity(fresh.len()),
@@ -303,7 +310,11 @@ fn carry_history(
         shear: Vec::with_capacity(fresh.len()),
         bridge: Vec::with_capacity(fresh.len()),
     };
-    for ((i, j, s), (shear, bridge)) in fresh.into_iter().zip(history) {
+    for ((i, j, s), &o) in fresh.into_iter().zip(origin) {
+        let (shear, bridge) = match o {
+            u32::MAX => (DVec3::ZERO, false),
+            o => (old.shear[o as usize], old.bridge[o as usize]),
+        };
         pairs.i.push(i);
         pairs.j.push(j);
         pairs.shift.push(s);

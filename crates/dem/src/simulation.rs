@@ -305,11 +305,12 @@ impl Simulation {
     fn interactions(&mut self, dt: f64, recount_fusion: bool) -> Instant {
         let t = Instant::now();
         if self.neighbours.needs_rebuild(&self.cell) {
-            self.neighbours
+            let origin = self
+                .neighbours
                 .rebuild(&mut self.state, &self.cell, &mut self.pairs);
             self.buf.resize(self.pairs.len());
             if let Some(cap) = &mut self.capillary {
-                cap.invalidate(self.pairs.len());
+                cap.remap(&origin);
             }
         }
         let t = self.timers.lap(Stage::Neighbours, t);

@@ -84,6 +84,12 @@ fn two_sphere_bridge_follows_the_table_and_breaks_beyond_rupture() {
     s.run(steps);
     s.update_interactions();
     assert!((check(&s) - 0.95 * d_rupt).abs() < 1e-6 * d_rupt);
+    // A neighbour-list rebuild keeps the bridge and its cached state.
+    let (before, rebuilds) = (s.bridges(), s.rebuilds());
+    s.set_interaction_range(1.01 * s.interaction_range());
+    s.update_interactions();
+    assert_eq!(s.rebuilds(), rebuilds + 1);
+    assert_eq!(s.bridges(), before);
     // Beyond rupture it breaks, and does not re-form on the way back.
     s.run(steps / 10);
     s.update_interactions();

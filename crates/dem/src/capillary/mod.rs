@@ -223,6 +223,32 @@ impl Capillary {
         self.settings.form_within_rupture = on;
     }
 
+    /// Carry the per-pair caches over to a rebuilt pair list: `origin` gives each new
+    /// pair's index in the old list (`u32::MAX` for a new pair, which starts empty).
+    pub(crate) fn remap(&mut self, origin: &[u32]) {
+        let len = self.cache.len();
+        if len == 0 || origin.iter().any(|&o| o != u32::MAX && o as usize >= len) {
+            self.invalidate(origin.len());
+            return;
+        }
+        fn pick<T: Copy + Send + Sync>(old: &[T], origin: &[u32], empty: T) -> Vec<T> {
+            origin
+                .par_iter()
+                .map(|&o| {
+                    if o == u32::MAX {
+                        empty
+                    } else {
+                        old[o as usize]
+                    }
+                })
+                .collect()
+        }
+        self.cache = pick(&self.cache, origin, EMPTY);
+        self.tables = pick(&self.tables, origin, NO_TABLE);
+        self.fusion = pick(&self.fusion, origin, 0);
+        self.factor = pick(&self.factor, origin, 1.0);
+    }
+
     /// Drop the per-pair caches (new pair list or new suction).
     pub(crate) fn invalidate(&mut self, n_pairs: usize) {
         self.cache.clear();
