@@ -81,6 +81,8 @@ impl End {
 pub struct FusionWorkspace {
     ends: Vec<End>,
     start: Vec<u32>,
+    /// Position in `ends` of each bridge's end on sphere i and on sphere j.
+    slots: Vec<[u32; 2]>,
     fusion: Vec<u32>,
 }
 
@@ -112,30 +114,31 @@ impl FusionWorkspace {
         };
         self.ends.clear();
         self.ends.resize(2 * bridges.len(), placeholder);
+        self.slots.clear();
+        self.slots.resize(bridges.len(), [0; 2]);
         let mut fill: Vec<u32> = self.start[..n_spheres].to_vec();
         for (k, b) in bridges.iter().enumerate() {
-            for (s, dir, delta) in [(b.i, b.normal, b.delta_i), (b.j, -b.normal, b.delta_j)] {
+            for (e, (s, dir, delta)) in [(b.i, b.normal, b.delta_i), (b.j, -b.normal, b.delta_j)]
+                .into_iter()
+                .enumerate()
+            {
                 let slot = &mut fill[s as usize];
+                let (sin, cos) = delta.sin_cos();
                 self.ends[*slot as usize] = End {
                     bridge: k as u32,
                     dir,
-                    cos: delta.cos(),
-                    sin: delta.sin(),
+                    cos,
+                    sin,
                     delta,
                 };
+                self.slots[k][e] = *slot;
                 *slot += 1;
             }
         }
-        let ends = &self.ends;
-        let start = &self.start;
-        let count_on = |k: u32, s: u32, dir: DVec3, delta: f64| -> u32 {
-            let me = End {
-                bridge: k,
-                dir,
-                cos: delta.cos(),
-                sin: delta.sin(),
-                delta,
-            };
+        let (ends, start, slots) = (&self.ends, &self.start, &self.slots);
+        // Overlaps of end `slot` with the other bridges' ends on the same sphere.
+        let count_on = |k: u32, s: u32, slot: u32| -> u32 {
+            let me = &ends[slot as usize];
             let range = start[s as usize] as usize..start[s as usize + 1] as usize;
             ends[range]
                 .iter()
@@ -144,10 +147,11 @@ impl FusionWorkspace {
         };
         bridges
             .par_iter()
+            .zip(slots.par_iter())
             .enumerate()
-            .map(|(k, b)| {
+            .map(|(k, (b, sl))| {
                 let k = k as u32;
-                count_on(k, b.i, b.normal, b.delta_i) + count_on(k, b.j, -b.normal, b.delta_j)
+                count_on(k, b.i, sl[0]) + count_on(k, b.j, sl[1])
             })
             .collect_into_vec(&mut self.fusion);
         &self.fusion
