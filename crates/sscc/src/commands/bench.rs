@@ -5,8 +5,9 @@
 //! timed steps are split into `--repeat` blocks and the fastest block is reported
 //! (the sandbox is shared, so the minimum is the least disturbed figure), with the
 //! median and the CPU time of the process. `--suction` adds liquid bridges at every
-//! pair within its rupture gap (drying initialisation), from a bridge table covering
-//! the packing's radius ratios and dimensionless suctions.
+//! pair within its rupture gap (drying initialisation; `--contact-bridges` for bridges
+//! at contacts only, as Yade forms them), from a bridge table covering the packing's
+//! radius ratios and dimensionless suctions.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -41,6 +42,10 @@ pub struct Args {
     /// Add liquid bridges at this suction, e.g. "10kPa".
     #[arg(long)]
     pub suction: Option<String>,
+    /// With --suction: bridges only at contacts (Yade's default) instead of at every pair
+    /// within its rupture gap.
+    #[arg(long)]
+    pub contact_bridges: bool,
     /// Bridge model of the table: young-laplace or toroidal.
     #[arg(long, default_value = "young-laplace")]
     pub model: String,
@@ -96,7 +101,7 @@ fn capillary(args: &Args, suction: &str, radii: &[f64]) -> anyhow::Result<Capill
         gamma,
         suction: su,
         rule: FusionRule::Linear,
-        form_within_rupture: true,
+        form_within_rupture: !args.contact_bridges,
     })
 }
 
