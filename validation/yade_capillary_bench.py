@@ -10,19 +10,15 @@
 # the paper's (Yade's FrictMat: k_n = 2E·R1R2/(R1+R2), k_s = poisson·k_n), local damping
 # 0.2, fusion detection on (Yade's binary rule). Prints one JSON line.
 import json
+import os
 import sys
 import time
 
-from yade import pack
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
+from yade_common import load_periodic  # noqa: E402
 
 packing, steps, suction = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
-sp = pack.SpherePack()
-sp.load(packing)
-# Yade 2023.02a reads the ##PERIODIC:: cell size but leaves isPeriodic False.
-sp.isPeriodic = sp.cellSize != Vector3.Zero
-mat = O.materials.append(FrictMat(young=50e6, poisson=0.4, density=2650, frictionAngle=radians(30)))
-sp.toSimulation(material=mat)
-n = len(O.bodies)
+n = load_periodic(packing)
 O.engines = [
     ForceResetter(),
     InsertionSortCollider([Bo1_Sphere_Aabb(aabbEnlargeFactor=1.1)]),

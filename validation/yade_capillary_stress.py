@@ -9,17 +9,14 @@
 # Prints one JSON line: bridges per particle, mean fusion number, suction stress
 # tr(σ^cap)/3 = (1/3V) Σ |F_cap|·|l| over menisci (kPa), and the total meniscus volume.
 import json
+import os
 import sys
 
-from yade import pack
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
+from yade_common import load_periodic  # noqa: E402
 
 packing, suction = sys.argv[1], float(sys.argv[2])
-sp = pack.SpherePack()
-sp.load(packing)
-sp.isPeriodic = sp.cellSize != Vector3.Zero  # Yade 2023.02a leaves it False after load
-mat = O.materials.append(FrictMat(young=50e6, poisson=0.4, density=2650, frictionAngle=radians(30)))
-sp.toSimulation(material=mat)
-n = len(O.bodies)
+n = load_periodic(packing)
 O.engines = [
     ForceResetter(),
     InsertionSortCollider([Bo1_Sphere_Aabb()]),

@@ -8,19 +8,15 @@
 # "poisson" = α = 0.4, friction 30°), Cundall local damping 0.2, fixed periodic cell,
 # time step 0.3 of the P-wave step. Prints one JSON line.
 import json
+import os
 import sys
 import time
 
-from yade import pack
+sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
+from yade_common import load_periodic  # noqa: E402
 
 packing, steps = sys.argv[1], int(sys.argv[2])
-sp = pack.SpherePack()
-sp.load(packing)
-# Yade 2023.02a reads the ##PERIODIC:: cell size but leaves isPeriodic False.
-sp.isPeriodic = sp.cellSize != Vector3.Zero
-mat = O.materials.append(FrictMat(young=50e6, poisson=0.4, density=2650, frictionAngle=radians(30)))
-sp.toSimulation(material=mat)
-n = len(O.bodies)
+n = load_periodic(packing)
 O.engines = [
     ForceResetter(),
     InsertionSortCollider([Bo1_Sphere_Aabb()], verletDist=-0.1),

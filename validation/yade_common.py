@@ -1,0 +1,19 @@
+"""Shared set-up of the Yade validation scripts: the periodic packing of `sscc pack` with
+the paper's material (Yade's FrictMat: k_n = 2E·R1R2/(R1+R2), k_s = poisson·k_n with
+"poisson" = α = 0.4, friction 30°, density 2650 kg/m³, E = 50 MPa)."""
+from math import radians
+
+from yade.minieigenHP import Vector3
+from yade import pack
+from yade.wrapper import FrictMat, Omega
+
+
+def load_periodic(packing):
+    """Load a Yade SpherePack text file into the (periodic) scene; return the sphere count."""
+    sp = pack.SpherePack()
+    sp.load(packing)
+    # Yade 2023.02a reads the ##PERIODIC:: cell size but leaves isPeriodic False.
+    sp.isPeriodic = sp.cellSize != Vector3.Zero
+    mat = Omega().materials.append(FrictMat(young=50e6, poisson=0.4, density=2650, frictionAngle=radians(30)))
+    sp.toSimulation(material=mat)
+    return len(Omega().bodies)
