@@ -100,17 +100,20 @@ impl StatesWriter {
         &self.rows
     }
 
+    /// One series per branch; a branch that follows another starts from the state where
+    /// the path turned, so the curves join (drying then wetting).
     fn series(&self, y: impl Fn(&StateRecord) -> f64, style: Style) -> Vec<Series> {
         ["drying", "wetting"]
             .iter()
             .filter_map(|dir| {
-                let pts: Vec<(f64, f64)> = self
-                    .rows
-                    .iter()
-                    .filter(|r| r.direction == *dir)
+                let first = self.rows.iter().position(|r| r.direction == *dir)?;
+                let turn = first.checked_sub(1).map(|k| &self.rows[k]);
+                let pts: Vec<(f64, f64)> = turn
+                    .into_iter()
+                    .chain(self.rows[first..].iter().filter(|r| r.direction == *dir))
                     .map(|r| (r.suction_kpa, y(r)))
                     .collect();
-                (!pts.is_empty()).then(|| Series::new(*dir, pts, style))
+                Some(Series::new(*dir, pts, style))
             })
             .collect()
     }
