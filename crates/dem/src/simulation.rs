@@ -90,6 +90,13 @@ pub struct Equilibrium {
     pub stress_absolute: f64,
     /// Steps between checks (and progress reports).
     pub check_interval: u64,
+    /// Checks over which a stationary state is recognised (0: off). With capillary
+    /// forces whose fusion numbers keep flipping, the unbalanced force can stay above
+    /// its tolerance while the macroscopic state no longer changes.
+    pub stationary_window: u64,
+    /// Largest relative spread of the suction stress (scaled by |σ_s| + |net mean
+    /// stress|) and of the porosity over the window for a stationary state.
+    pub stationary_tolerance: f64,
 }
 
 impl Default for Equilibrium {
@@ -99,6 +106,8 @@ impl Default for Equilibrium {
             stress_relative: 1e-2,
             stress_absolute: 1.0,
             check_interval: 100,
+            stationary_window: 0,
+            stationary_tolerance: 1e-3,
         }
     }
 }
@@ -122,8 +131,11 @@ pub struct Progress {
 /// cap was reached first.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct EquilibriumReport {
-    /// Whether the criterion was met.
+    /// Whether the unbalanced-force criterion was met (with the stress on target).
     pub converged: bool,
+    /// Whether the run stopped on a stationary state instead (see
+    /// [`Equilibrium::stationary_window`]); false when `converged`.
+    pub stationary: bool,
     /// Steps run.
     pub steps: u64,
     /// Final unbalanced-force ratio.
@@ -355,6 +367,9 @@ impl Simulation {
         let interval = eq.check_interval.max(1);
         let mut steps = 0;
         let mut converged = false;
+        let mut stationary = false;
+        let window = eq.stationary_window as usize;
+        let mut history: std::collections::VecDeque<(f64, f64)> = std::collections::VecDeque::new();
         while steps < max_steps {
             let n = interval.min(max_steps - steps);
             self.run(n);
@@ -367,17 +382,51 @@ impl Simulation {
                 mean_stress: self.stress.mean_net(),
                 porosity: self.porosity(),
             });
-            if unbalanced <= eq.unbalanced && self.stress_within(eq) {
+            let on_target = self.stress_within(eq);
+            if unbalanced <= eq.unbalanced && on_target {
                 converged = true;
                 break;
+            }
+            if window > 0 {
+                history.push_back((self.stress.suction_stress(), self.porosity()));
+                if history.len() > window {
+                    history.pop_front();
+                }
+                if on_target && history.len() == window && self.is_stationary(&history, eq) {
+                    stationary = true;
+                    break;
+                }
             }
         }
         EquilibriumReport {
             converged,
+            stationary,
             steps,
             unbalanced: self.unbalanced_force_ratio(),
             stress: self.stress,
         }
+    }
+
+    /// Whether the suction stress and porosity of the last checks spread by less than
+    /// the stationary tolerance.
+    fn is_stationary(
+        &self,
+        history: &std::collections::VecDeque<(f64, f64)>,
+        eq: &Equilibrium,
+    ) -> bool {
+        let spread = |f: fn(&(f64, f64)) -> f64| {
+            let (lo, hi) = history
+                .iter()
+                .map(f)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+                    (lo.min(v), hi.max(v))
+                });
+            hi - lo
+        };
+        let (sigma_s, porosity) = history[history.len() - 1];
+        let scale = sigma_s.abs() + self.stress.mean_net().abs();
+        spread(|h| h.0) <= eq.stationary_tolerance * scale
+            && spread(|h| h.1) <= eq.stationary_tolerance * porosity
     }
 
     /// Whether each controlled normal stress is within tolerance of its target.

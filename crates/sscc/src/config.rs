@@ -239,6 +239,14 @@ pub struct EquilibriumCfg {
     /// Step cap per state (reported when hit).
     #[serde(default = "default_max_steps")]
     pub max_steps: usize,
+    /// Also accept a state whose suction stress and porosity spread by less than
+    /// `stationary_tolerance` over this many checks of 100 steps, with the stress on
+    /// target (fusion chatter can keep the unbalanced force up); 0 turns it off.
+    #[serde(default = "default_stationary_window")]
+    pub stationary_window: u64,
+    /// Relative spread allowed for a stationary state.
+    #[serde(default = "default_stationary_tolerance")]
+    pub stationary_tolerance: f64,
     /// Step cap of the sample preparation (compression).
     #[serde(default = "default_prepare_steps")]
     pub prepare_max_steps: usize,
@@ -301,6 +309,12 @@ fn default_stress_tolerance() -> f64 {
 fn default_max_steps() -> usize {
     20_000
 }
+fn default_stationary_window() -> u64 {
+    50
+}
+fn default_stationary_tolerance() -> f64 {
+    1e-3
+}
 fn default_prepare_steps() -> usize {
     100_000
 }
@@ -337,6 +351,8 @@ impl Default for EquilibriumCfg {
             unbalanced_force: default_unbalanced(),
             stress_tolerance: default_stress_tolerance(),
             max_steps: default_max_steps(),
+            stationary_window: default_stationary_window(),
+            stationary_tolerance: default_stationary_tolerance(),
             prepare_max_steps: default_prepare_steps(),
         }
     }
@@ -532,7 +548,9 @@ impl Config {
             ));
         }
         let e = &self.equilibrium;
-        if !(e.unbalanced_force > 0.0 && e.stress_tolerance > 0.0) || e.max_steps == 0 {
+        if !(e.unbalanced_force > 0.0 && e.stress_tolerance > 0.0 && e.stationary_tolerance > 0.0)
+            || e.max_steps == 0
+        {
             return Err("[equilibrium] tolerances and max_steps must be positive".into());
         }
         Ok(())

@@ -38,8 +38,12 @@ pub struct StateRecord {
     pub steps: usize,
     /// Unbalanced-force ratio at the end of the state.
     pub unbalanced_force: f64,
-    /// Whether the equilibrium criterion was met before the step cap.
+    /// Whether the state was accepted as equilibrium before the step cap.
     pub converged: bool,
+    /// How: `balanced` (unbalanced force below tolerance, stress on target),
+    /// `stationary` (suction stress and porosity stationary, stress on target),
+    /// `frozen` (no dynamics) or `step-cap` (not in equilibrium).
+    pub equilibrium: &'static str,
     /// Number of liquid bridges.
     pub bridges: usize,
     /// Liquid volume of the pendular bridges ΣV_m (mm³).

@@ -136,10 +136,10 @@ pub fn execute(cfg: &Config, out: &Path, source: &str) -> Result<RunOutcome> {
             row.bridges_per_particle,
             row.mean_fusion_number,
             row.steps,
-            if row.converged {
-                ""
-            } else {
-                " (step cap reached: not in equilibrium)"
+            match row.equilibrium {
+                path::STEP_CAP => " (step cap reached: not in equilibrium)",
+                "stationary" => " (stationary; unbalanced force above tolerance)",
+                _ => "",
             }
         );
         writer.push(row)?;

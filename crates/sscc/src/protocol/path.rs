@@ -41,6 +41,9 @@ pub fn states(cfg: &Config) -> Vec<PathState> {
         .collect()
 }
 
+/// The `equilibrium` value of a state that reached the step cap.
+pub const STEP_CAP: &str = "step-cap";
+
 /// Σm over bridges.
 fn fusion_sum(bridges: &[BridgeRecord]) -> f64 {
     bridges.iter().map(|b| f64::from(b.fusion)).sum()
@@ -53,7 +56,7 @@ pub fn measure(
     ps: PathState,
     m_sat: f64,
     steps: u64,
-    converged: bool,
+    equilibrium: &'static str,
 ) -> StateRecord {
     let bridges = sim.bridges();
     let n = sim.len().max(1) as f64;
@@ -91,7 +94,8 @@ pub fn measure(
         effective_stress_kpa: contact * kpa,
         steps: steps as usize,
         unbalanced_force: sim.unbalanced_force_ratio(),
-        converged,
+        converged: equilibrium != STEP_CAP,
+        equilibrium,
         bridges: nb,
         bridge_volume_mm3: vm * 1e9,
         water_volume_mm3: vw * 1e9,
@@ -149,6 +153,8 @@ pub fn run_path(
     let eq = Equilibrium {
         unbalanced: cfg.equilibrium.unbalanced_force,
         stress_relative: cfg.equilibrium.stress_tolerance,
+        stationary_window: cfg.equilibrium.stationary_window,
+        stationary_tolerance: cfg.equilibrium.stationary_tolerance,
         ..Equilibrium::default()
     };
     let control = match cfg.path.control {
@@ -160,10 +166,10 @@ pub fn run_path(
         let start = Instant::now();
         sim.set_suction(ps.suction);
         sim.set_form_within_rupture(k == 0 && ps.drying);
-        let (steps, converged) = match &control {
+        let (steps, equilibrium) = match &control {
             None => {
                 sim.update_interactions();
-                (0, true)
+                (0, "frozen")
             }
             Some(control) => {
                 let bar = state_bar(k, path.len(), ps.suction, cfg.equilibrium.max_steps as u64);
@@ -176,13 +182,18 @@ pub fn run_path(
                 // Measure on an exact evaluation of the final geometry (the step may
                 // reuse fusion numbers between recounts).
                 sim.update_interactions();
-                (rep.steps, rep.converged)
+                let how = match (rep.converged, rep.stationary) {
+                    (true, _) => "balanced",
+                    (false, true) => "stationary",
+                    (false, false) => STEP_CAP,
+                };
+                (rep.steps, how)
             }
         };
         if m_sat.is_none() {
             m_sat = Some(fusion_sum(&sim.bridges()));
         }
-        let mut row = measure(sim, k, *ps, m_sat.unwrap_or(0.0), steps, converged);
+        let mut row = measure(sim, k, *ps, m_sat.unwrap_or(0.0), steps, equilibrium);
         row.wall_seconds = start.elapsed().as_secs_f64();
         on_state(sim, row)?;
     }
