@@ -49,21 +49,23 @@ fn fusion_sum(bridges: &[BridgeRecord]) -> f64 {
     bridges.iter().map(|b| f64::from(b.fusion)).sum()
 }
 
-/// Measure the current state of `sim` at suction `su` (Pa) as a row of `states.csv`.
+/// Measure the current state of `sim`, whose bridges are `bridges`, as a row of
+/// `states.csv`.
 pub fn measure(
     sim: &Simulation,
+    bridges: &[BridgeRecord],
     state: usize,
     ps: PathState,
     m_sat: f64,
     steps: u64,
     equilibrium: &'static str,
 ) -> StateRecord {
-    let bridges = sim.bridges();
     let n = sim.len().max(1) as f64;
     let nb = bridges.len();
     let vm: f64 = bridges.iter().map(|b| b.volume).sum();
+    let m_sum = fusion_sum(bridges);
     let void = sim.void_volume();
-    let vw = water_volume(vm, void, fusion_sum(&bridges), m_sat);
+    let vw = water_volume(vm, void, m_sum, m_sat);
     let stress = sim.stress();
     let cap = stress.capillary;
     let sigma_s = (cap.x_axis.x + cap.y_axis.y + cap.z_axis.z) / 3.0;
@@ -83,11 +85,7 @@ pub fn measure(
             f64::NAN
         },
         bridges_per_particle: 2.0 * nb as f64 / n,
-        mean_fusion_number: if nb > 0 {
-            fusion_sum(&bridges) / nb as f64
-        } else {
-            0.0
-        },
+        mean_fusion_number: if nb > 0 { m_sum / nb as f64 } else { 0.0 },
         coordination_number: sim.coordination_number(),
         porosity: sim.porosity(),
         net_stress_kpa: net * kpa,
@@ -190,10 +188,9 @@ pub fn run_path(
                 (rep.steps, how)
             }
         };
-        if m_sat.is_none() {
-            m_sat = Some(fusion_sum(&sim.bridges()));
-        }
-        let mut row = measure(sim, k, *ps, m_sat.unwrap_or(0.0), steps, equilibrium);
+        let bridges = sim.bridges();
+        let saturated = *m_sat.get_or_insert_with(|| fusion_sum(&bridges));
+        let mut row = measure(sim, &bridges, k, *ps, saturated, steps, equilibrium);
         row.wall_seconds = start.elapsed().as_secs_f64();
         on_state(sim, row)?;
     }
