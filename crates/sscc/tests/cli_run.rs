@@ -110,3 +110,42 @@ fn lattice_rejects_bad_flags_with_exit_2() {
         assert!(err.contains(needle), "{flag} {value}: {err}");
     }
 }
+
+#[test]
+fn the_default_experiment_runs_and_reports_its_fit() {
+    // `cargo run --release` with no arguments: the README's first command.
+    let dir = tempfile::tempdir().unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_sscc"))
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.contains("results in sscc-out/"), "{out}");
+    assert!(
+        out.contains("hyperbolic SSCC σs = Su/(a + b·Su): a = "),
+        "{out}"
+    );
+    let states = std::fs::read_to_string(dir.path().join("sscc-out/states.csv")).unwrap();
+    assert_eq!(states.lines().count(), 11, "header and 10 states");
+    for f in [
+        "config.toml",
+        "summary.json",
+        "sscc.png",
+        "swcc.svg",
+        "micro.png",
+        "particles.pvd",
+    ] {
+        assert!(dir.path().join("sscc-out").join(f).exists(), "{f} missing");
+    }
+    // The drying SSCC of the default sample rises to a plateau of about 5 kPa.
+    let sigma: Vec<f64> = states
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(4).unwrap().parse().unwrap())
+        .collect();
+    assert!(
+        sigma[0] < 1.0 && (4.0..6.5).contains(&sigma[9]),
+        "{sigma:?}"
+    );
+}
