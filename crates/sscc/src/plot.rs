@@ -64,6 +64,8 @@ pub struct Figure {
     pub y_log: bool,
     /// The data.
     pub series: Vec<Series>,
+    /// Where the legend goes (pick a corner the curves leave empty).
+    pub legend: SeriesLabelPosition,
 }
 
 impl Figure {
@@ -80,6 +82,7 @@ impl Figure {
             x_log: false,
             y_log: false,
             series: Vec::new(),
+            legend: SeriesLabelPosition::UpperRight,
         }
     }
 
@@ -92,6 +95,12 @@ impl Figure {
     /// Use a logarithmic y axis.
     pub fn log_y(mut self) -> Self {
         self.y_log = true;
+        self
+    }
+
+    /// Put the legend at `position`.
+    pub fn legend_at(mut self, position: SeriesLabelPosition) -> Self {
+        self.legend = position;
         self
     }
 
@@ -213,6 +222,7 @@ impl Figure {
                 }
                 chart
                     .configure_series_labels()
+                    .position(self.legend.clone())
                     .background_style(WHITE.mix(0.85))
                     .border_style(BLACK)
                     .label_font(("sans-serif", 16))

@@ -3,6 +3,7 @@
 
 use crate::plot::{Figure, Series, Style};
 use anyhow::{Context, Result};
+use plotters::chart::SeriesLabelPosition;
 use serde::Serialize;
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -127,7 +128,9 @@ impl StatesWriter {
         let mut swcc = Figure::new("SWCC", su, "Degree of saturation Sr (-)").log_x();
         swcc.series = self.series(|r| r.saturation, Style::LinePoints);
         swcc.save(&self.dir.join("swcc"))?;
-        let mut sscc = Figure::new("SSCC", su, "Suction stress σs (kPa)").log_x();
+        let mut sscc = Figure::new("SSCC", su, "Suction stress σs (kPa)")
+            .log_x()
+            .legend_at(SeriesLabelPosition::UpperLeft);
         sscc.series = self.series(|r| r.suction_stress_kpa, Style::LinePoints);
         sscc.save(&self.dir.join("sscc"))?;
         let mut micro = Figure::new(
