@@ -12,10 +12,9 @@
 import json
 import os
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
-from yade_common import load_periodic  # noqa: E402
+from yade_common import load_periodic, timed_run  # noqa: E402
 
 packing, steps, suction = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
 n = load_periodic(packing)
@@ -30,11 +29,7 @@ O.engines = [
     Law2_ScGeom_CapillaryPhys_Capillarity(capillaryPressure=suction, fusionDetection=True, binaryFusion=True),
     NewtonIntegrator(damping=0.2),
 ]
-O.dt = 0.3 * PWaveTimeStep()
-O.run(100, True)  # warm-up: collider, bridges
-start = time.time()
-O.run(steps, True)
-wall = time.time() - start
+wall = timed_run(steps)
 bridges = sum(1 for i in O.interactions if i.isReal and i.phys.meniscus)
 print(json.dumps({
     "code": "yade " + version,

@@ -1,6 +1,7 @@
-"""Shared set-up of the Yade validation scripts: the periodic packing of `sscc pack` with
+"""Shared set-up and timing of the Yade validation scripts: the periodic packing of `sscc pack` with
 the paper's material (Yade's FrictMat: k_n = 2E·R1R2/(R1+R2), k_s = poisson·k_n with
 "poisson" = α = 0.4, friction 30°, density 2650 kg/m³, E = 50 MPa)."""
+import time
 from math import radians
 
 from yade.minieigenHP import Vector3
@@ -17,3 +18,16 @@ def load_periodic(packing):
     mat = Omega().materials.append(FrictMat(young=50e6, poisson=0.4, density=2650, frictionAngle=radians(30)))
     sp.toSimulation(material=mat)
     return len(Omega().bodies)
+
+
+def timed_run(steps):
+    """Set the time step (0.3 of the P-wave step), warm up 100 steps (collider,
+    interactions), then run `steps` and return their wall time (s)."""
+    from yade import utils
+
+    o = Omega()
+    o.dt = 0.3 * utils.PWaveTimeStep()
+    o.run(100, True)
+    start = time.time()
+    o.run(steps, True)
+    return time.time() - start

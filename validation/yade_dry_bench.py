@@ -10,10 +10,9 @@
 import json
 import os
 import sys
-import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(sys.argv[0])))
-from yade_common import load_periodic  # noqa: E402
+from yade_common import load_periodic, timed_run  # noqa: E402
 
 packing, steps = sys.argv[1], int(sys.argv[2])
 n = load_periodic(packing)
@@ -27,11 +26,7 @@ O.engines = [
     ),
     NewtonIntegrator(damping=0.2),
 ]
-O.dt = 0.3 * PWaveTimeStep()
-O.run(100, True)  # warm-up: collider, interactions
-start = time.time()
-O.run(steps, True)
-wall = time.time() - start
+wall = timed_run(steps)
 contacts = sum(1 for i in O.interactions if i.isReal)
 print(json.dumps({
     "code": "yade " + version,

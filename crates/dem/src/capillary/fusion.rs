@@ -83,6 +83,8 @@ pub struct FusionWorkspace {
     start: Vec<u32>,
     /// Position in `ends` of each bridge's end on sphere i and on sphere j.
     slots: Vec<[u32; 2]>,
+    /// Next free slot per sphere while filling `ends`.
+    fill: Vec<u32>,
     fusion: Vec<u32>,
 }
 
@@ -116,13 +118,14 @@ impl FusionWorkspace {
         self.ends.resize(2 * bridges.len(), placeholder);
         self.slots.clear();
         self.slots.resize(bridges.len(), [0; 2]);
-        let mut fill: Vec<u32> = self.start[..n_spheres].to_vec();
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.start[..n_spheres]);
         for (k, b) in bridges.iter().enumerate() {
             for (e, (s, dir, delta)) in [(b.i, b.normal, b.delta_i), (b.j, -b.normal, b.delta_j)]
                 .into_iter()
                 .enumerate()
             {
-                let slot = &mut fill[s as usize];
+                let slot = &mut self.fill[s as usize];
                 let (sin, cos) = delta.sin_cos();
                 self.ends[*slot as usize] = End {
                     bridge: k as u32,

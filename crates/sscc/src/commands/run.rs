@@ -27,6 +27,7 @@ pub struct Args {
 
 /// Run an experiment file.
 pub fn run(args: Args) -> Result<()> {
+    check_out(&args.out)?;
     let mut cfg = Config::load(&args.config)?;
     if let Some(t) = args.threads {
         cfg.output.threads = t;

@@ -9,6 +9,7 @@ use crate::output::states::{StateRecord, StatesWriter, write_json};
 use crate::output::vtk::{BridgeSegment, PvdSeries, write_bridges, write_particles};
 use anyhow::{Context, Result};
 use dem::Simulation;
+use dem::capillary::BridgeRecord;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -120,10 +121,10 @@ pub fn execute(cfg: &Config, out: &Path, source: &str) -> Result<RunOutcome> {
         planned,
         start,
     };
-    let result = path::run_path(&mut sim, cfg, table, |sim, row| {
+    let result = path::run_path(&mut sim, cfg, table, |sim, bridges, row| {
         if cfg.output.vtk {
             let k = row.state;
-            snapshot(sim, &vtk_dir, k)?;
+            snapshot(sim, bridges, &vtk_dir, k)?;
             particles_pvd.push(k as f64, &format!("vtk/particles_{k:04}.vtp"))?;
             bridges_pvd.push(k as f64, &format!("vtk/bridges_{k:04}.vtp"))?;
         }
@@ -207,10 +208,9 @@ fn fit_hyperbolic(rows: &[StateRecord]) -> Option<HyperbolicFit> {
 }
 
 /// Write the particle and bridge snapshots of state `k`.
-fn snapshot(sim: &Simulation, dir: &Path, k: usize) -> Result<()> {
+fn snapshot(sim: &Simulation, bridges: &[BridgeRecord], dir: &Path, k: usize) -> Result<()> {
     let pos = sim.positions();
-    let bridges: Vec<BridgeSegment> = sim
-        .bridges()
+    let segments: Vec<BridgeSegment> = bridges
         .iter()
         .map(|b| {
             let a = pos[b.i as usize];
@@ -234,5 +234,5 @@ fn snapshot(sim: &Simulation, dir: &Path, k: usize) -> Result<()> {
         sim.radii(),
         &coordination,
     )?;
-    write_bridges(&dir.join(format!("bridges_{k:04}.vtp")), &bridges)
+    write_bridges(&dir.join(format!("bridges_{k:04}.vtp")), &segments)
 }

@@ -124,12 +124,13 @@ pub fn saturated_fusion_sum(
     Ok(fusion_sum(&probe.bridges()))
 }
 
-/// Drive `sim` along the path of `cfg`, calling `on_state` with each finished state.
+/// Drive `sim` along the path of `cfg`, calling `on_state` with each finished state
+/// and its bridges.
 pub fn run_path(
     sim: &mut Simulation,
     cfg: &Config,
     table: Arc<bridge::Table>,
-    mut on_state: impl FnMut(&Simulation, StateRecord) -> Result<()>,
+    mut on_state: impl FnMut(&Simulation, &[BridgeRecord], StateRecord) -> Result<()>,
 ) -> Result<()> {
     let path = states(cfg);
     let gamma = cfg.material.surface_tension.0;
@@ -192,7 +193,7 @@ pub fn run_path(
         let saturated = *m_sat.get_or_insert_with(|| fusion_sum(&bridges));
         let mut row = measure(sim, &bridges, k, *ps, saturated, steps, equilibrium);
         row.wall_seconds = start.elapsed().as_secs_f64();
-        on_state(sim, row)?;
+        on_state(sim, &bridges, row)?;
     }
     Ok(())
 }

@@ -9,8 +9,6 @@ use dem::generate::CompressSpec;
 use dem::psd::Psd;
 use dem::{Equilibrium, Material, Packing, SimParams, Simulation};
 use indicatif::{ProgressBar, ProgressStyle};
-use rand::SeedableRng;
-use rand_chacha::ChaCha8Rng;
 
 /// Solid fraction of the random loose placement before compression.
 const LOOSE_FRACTION: f64 = 0.25;
@@ -91,9 +89,8 @@ pub fn prepare(cfg: &Config) -> Result<Simulation> {
         packing
     } else {
         let psd = psd(s.psd.as_ref().context("sample.psd")?);
-        let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
         let radii: Vec<f64> = psd
-            .sample(s.particles.unwrap_or(0), &mut rng)
+            .sample_seeded(s.particles.unwrap_or(0), s.seed)
             .map_err(|e| input_error!("sample.psd: {e}"))?
             .into_iter()
             .map(|d| d / 2.0)
