@@ -73,7 +73,11 @@ pub(crate) fn overlaps(a: (DVec3, f64), b: (DVec3, f64)) -> bool {
 impl End {
     /// The end of bridge `bridge` in direction `dir` with filling angle `delta`.
     fn new(bridge: u32, dir: DVec3, delta: f64) -> End {
-        let (sin, cos) = delta.sin_cos();
+        End::with_sin_cos(bridge, dir, delta, delta.sin_cos())
+    }
+
+    /// [`End::new`] with `delta.sin_cos()` worked out beforehand.
+    fn with_sin_cos(bridge: u32, dir: DVec3, delta: f64, (sin, cos): (f64, f64)) -> End {
         End {
             bridge,
             dir,
@@ -104,6 +108,9 @@ pub struct FusionWorkspace {
     slots: Vec<[u32; 2]>,
     /// Next free slot per sphere while filling `ends`.
     fill: Vec<u32>,
+    /// sin and cos of each bridge's filling angles on i and on j, worked out in
+    /// parallel before the ends are placed one by one.
+    trig: Vec<[(f64, f64); 2]>,
     fusion: Vec<u32>,
 }
 
@@ -139,13 +146,17 @@ impl FusionWorkspace {
         self.slots.resize(bridges.len(), [0; 2]);
         self.fill.clear();
         self.fill.extend_from_slice(&self.start[..n_spheres]);
-        for (k, b) in bridges.iter().enumerate() {
-            for (e, (s, dir, delta)) in [(b.i, b.normal, b.delta_i), (b.j, -b.normal, b.delta_j)]
-                .into_iter()
-                .enumerate()
-            {
+        self.trig.clear();
+        self.trig.par_extend(
+            bridges
+                .par_iter()
+                .map(|b| [b.delta_i.sin_cos(), b.delta_j.sin_cos()]),
+        );
+        for (k, (b, trig)) in bridges.iter().zip(&self.trig).enumerate() {
+            let sides = [(b.i, b.normal, b.delta_i), (b.j, -b.normal, b.delta_j)];
+            for (e, ((s, dir, delta), &sc)) in sides.into_iter().zip(trig).enumerate() {
                 let slot = &mut self.fill[s as usize];
-                self.ends[*slot as usize] = End::new(k as u32, dir, delta);
+                self.ends[*slot as usize] = End::with_sin_cos(k as u32, dir, delta, sc);
                 self.slots[k][e] = *slot;
                 *slot += 1;
             }
