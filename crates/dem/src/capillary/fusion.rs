@@ -73,18 +73,25 @@ pub(crate) fn overlaps(a: (DVec3, f64), b: (DVec3, f64)) -> bool {
 impl End {
     /// The end of bridge `bridge` in direction `dir` with filling angle `delta`.
     fn new(bridge: u32, dir: DVec3, delta: f64) -> End {
-        End::with_sin_cos(bridge, dir, delta, delta.sin_cos())
+        let mut end = End::placed(bridge, dir, delta);
+        end.complete();
+        end
     }
 
-    /// [`End::new`] with `delta.sin_cos()` worked out beforehand.
-    fn with_sin_cos(bridge: u32, dir: DVec3, delta: f64, (sin, cos): (f64, f64)) -> End {
+    /// [`End::new`] but for the sine and cosine, which [`End::complete`] fills in.
+    fn placed(bridge: u32, dir: DVec3, delta: f64) -> End {
         End {
             bridge,
             dir,
-            cos,
-            sin,
+            cos: 1.0,
+            sin: 0.0,
             delta,
         }
+    }
+
+    /// Fill in the sine and cosine of the filling angle.
+    fn complete(&mut self) {
+        (self.sin, self.cos) = self.delta.sin_cos();
     }
 
     /// Whether this end and `other` (on the same sphere) overlap: their angular
@@ -108,9 +115,6 @@ pub struct FusionWorkspace {
     slots: Vec<[u32; 2]>,
     /// Next free slot per sphere while filling `ends`.
     fill: Vec<u32>,
-    /// sin and cos of each bridge's filling angles on i and on j, worked out in
-    /// parallel before the ends are placed one by one.
-    trig: Vec<[(f64, f64); 2]>,
     fusion: Vec<u32>,
 }
 
@@ -146,21 +150,19 @@ impl FusionWorkspace {
         self.slots.resize(bridges.len(), [0; 2]);
         self.fill.clear();
         self.fill.extend_from_slice(&self.start[..n_spheres]);
-        self.trig.clear();
-        self.trig.par_extend(
-            bridges
-                .par_iter()
-                .map(|b| [b.delta_i.sin_cos(), b.delta_j.sin_cos()]),
-        );
-        for (k, (b, trig)) in bridges.iter().zip(&self.trig).enumerate() {
-            let sides = [(b.i, b.normal, b.delta_i), (b.j, -b.normal, b.delta_j)];
-            for (e, ((s, dir, delta), &sc)) in sides.into_iter().zip(trig).enumerate() {
+        for (k, b) in bridges.iter().enumerate() {
+            for (e, (s, dir, delta)) in [(b.i, b.normal, b.delta_i), (b.j, -b.normal, b.delta_j)]
+                .into_iter()
+                .enumerate()
+            {
                 let slot = &mut self.fill[s as usize];
-                self.ends[*slot as usize] = End::with_sin_cos(k as u32, dir, delta, sc);
+                self.ends[*slot as usize] = End::placed(k as u32, dir, delta);
                 self.slots[k][e] = *slot;
                 *slot += 1;
             }
         }
+        // The trigonometry of the placed ends, in parallel (the placing is serial).
+        self.ends.par_iter_mut().for_each(End::complete);
         let (ends, start, slots) = (&self.ends, &self.start, &self.slots);
         // Overlaps of end `slot` with the other bridges' ends on the same sphere.
         let count_on = |k: u32, s: u32, slot: u32| -> u32 {
