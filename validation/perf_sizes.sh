@@ -10,10 +10,12 @@
 # PACKDIR holds dense.txt (`sscc pack --particles 10000 --diameter-range 0.8,1.2mm
 # --stress 100kPa --seed 1`), dense80k.txt and dense1250k.txt (validation/tile_packing.py
 # with 2 and 5 tiles per edge), and their LAMMPS twins dense*.data
-# (validation/packing_to_lammps_data.py). One JSON object per measurement is appended to
+# (validation/packing_to_lammps_data.py); for size `mono10k` (target 6's monodisperse
+# packing, sscc only) mono.txt from `sscc pack --particles 10000 --diameter-range 1,1mm
+# --stress 100kPa --seed 1`. One JSON object per measurement is appended to
 # OUT.jsonl; the summary table is printed at the end (`summarize` below). Wall-clock
 # rates: run it on a quiet machine and record `uptime` (printed first and last).
-# Environment: SIZES (default "10k 80k 1250k"), QUICK=1 (a tenth of the steps, to try
+# Environment: SIZES (default "10k 80k 1250k"; also "mono10k"), QUICK=1 (a tenth of the steps, to try
 # the script out), BRIDGE_BENCH (the bridge crate's criterion binary, from `cargo bench
 # -p bridge --bench bridge --no-run`: its `table` group is run first, for the
 # Table::lookup figure, with direct/profile_at_filling_angle as a reference of the
@@ -27,9 +29,9 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 
 # size → file stem, sscc timed steps, blocks, LIGGGHTS steps
-declare -A STEM=([10k]=dense [80k]=dense80k [1250k]=dense1250k)
-declare -A STEPS=([10k]=2000 [80k]=300 [1250k]=20)
-declare -A REPEAT=([10k]=4 [80k]=3 [1250k]=2)
+declare -A STEM=([10k]=dense [80k]=dense80k [1250k]=dense1250k [mono10k]=mono)
+declare -A STEPS=([10k]=2000 [80k]=300 [1250k]=20 [mono10k]=2000)
+declare -A REPEAT=([10k]=4 [80k]=3 [1250k]=2 [mono10k]=4)
 if [ "${QUICK:-0}" = 1 ]; then
     for k in "${!STEPS[@]}"; do STEPS[$k]=$(((STEPS[$k] + 9) / 10)); done
 fi
@@ -61,6 +63,7 @@ PY
 liggghts_run() { # size ranks
     local size=$1 np=$2
     local data="$DIR/${STEM[$size]}.data"
+    [ -f "$data" ] || return 0
     /usr/bin/time -f "%M %e" -o "$TMP/time" mpirun --allow-run-as-root --oversubscribe -np "$np" \
         liggghts -in "$HERE/liggghts_dry_bench.in" -var data "$data" -var steps "${STEPS[$size]}" \
         -var warm 10 -var dt 1.264e-6 -log "$TMP/lig.log" -echo none -screen none >/dev/null 2>&1
@@ -143,7 +146,7 @@ for r in rows:
 med = lambda g, f: statistics.median(r[f] for r in g if r.get(f) is not None) if any(r.get(f) is not None for r in g) else None
 print("| code | spheres | threads | step | p-steps/s (median of rounds) | B/sphere | start-up s | load |")
 print("|---|---|---|---|---|---|---|---|")
-for k in sorted(groups, key=lambda k: (["10k", "80k", "1250k"].index(k[1]), k[3], k[2], k[0])):
+for k in sorted(groups, key=lambda k: (["10k", "80k", "1250k", "mono10k"].index(k[1]), k[3], k[2], k[0])):
     g = groups[k]
     b = med(g, "rss_b_per_sphere") or med(g, "rss_b_per_sphere_rank0")
     s = med(g, "startup_s")
