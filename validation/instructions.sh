@@ -11,6 +11,9 @@
 # (`apt-get install valgrind`); each run takes about 70× the native time.
 set -eu
 BIN=$1 PACK=$2 STEPS=${3:-100}
+case $STEPS in
+    '' | *[!0-9]*) echo "STEPS must be a whole number of steps, got '$STEPS' (bench args come after it)" >&2; exit 2 ;;
+esac
 shift $(( $# < 3 ? $# : 3 ))
 TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
@@ -18,14 +21,14 @@ count() { # steps, bench args → total instructions
     local steps=$1
     shift
     valgrind --tool=callgrind --callgrind-out-file="$TMP/cg.out" "$BIN" bench --packing "$PACK" \
-        --steps "$steps" --repeat 1 --warmup 0 --threads 1 "$@" >/dev/null 2>"$TMP/err" \
+        --steps "$steps" --repeat 1 --warmup 0 --threads 1 --json "$@" >"$TMP/bench.json" 2>"$TMP/err" \
         || { cat "$TMP/err" >&2; exit 1; }
     sed -n 's/^==[0-9]*== Collected : //p' "$TMP/err"
 }
 extra=("$@")
 a=$(count "$STEPS" "${extra[@]}")
 b=$(count $((2 * STEPS)) "${extra[@]}")
-n=$(sed -n '1!p' "$PACK" | grep -cv '^\s*#')
+n=$(python3 -c 'import json, sys; print(json.load(open(sys.argv[1]))["particles"])' "$TMP/bench.json")
 python3 - "$a" "$b" "$STEPS" "$n" "${extra[*]:-dry}" <<'PY'
 import sys
 a, b, steps, n, what = int(sys.argv[1]), int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), sys.argv[5]

@@ -137,15 +137,9 @@ impl FusionWorkspace {
         for s in 0..n_spheres {
             self.start[s + 1] += self.start[s];
         }
-        let placeholder = End {
-            bridge: u32::MAX,
-            dir: DVec3::ZERO,
-            cos: 1.0,
-            sin: 0.0,
-            delta: 0.0,
-        };
         self.ends.clear();
-        self.ends.resize(2 * bridges.len(), placeholder);
+        self.ends
+            .resize(2 * bridges.len(), End::placed(u32::MAX, DVec3::ZERO, 0.0));
         self.slots.clear();
         self.slots.resize(bridges.len(), [0; 2]);
         self.fill.clear();
