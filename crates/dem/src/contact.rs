@@ -79,6 +79,30 @@ impl PairBuffers {
     }
 }
 
+/// The per-sphere arrays the contact pass reads, cut to one length: one bounds check
+/// on a sphere index then covers all four, and their addresses stay in registers.
+#[derive(Clone, Copy)]
+struct Spheres<'a> {
+    pos: &'a [DVec3],
+    vel: &'a [DVec3],
+    angvel: &'a [DVec3],
+    radius: &'a [f64],
+}
+
+impl<'a> Spheres<'a> {
+    /// The view of `state` (its vectors all hold one entry per sphere).
+    #[inline(always)]
+    fn new(state: &'a State) -> Self {
+        let n = state.pos.len();
+        Spheres {
+            pos: &state.pos[..n],
+            vel: &state.vel[..n],
+            angvel: &state.angvel[..n],
+            radius: &state.radius[..n],
+        }
+    }
+}
+
 /// Whether spheres of radii `ri`, `rj` at centre distance `dist` touch or overlap.
 #[inline]
 pub fn touching(ri: f64, rj: f64, dist: f64) -> bool {
@@ -106,9 +130,9 @@ pub fn branch(pos: &[DVec3], cell: &Cell, i: u32, j: u32, shift: [i8; 3]) -> (DV
 /// velocity advances the spring (0 re-evaluates forces without advancing history).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-pub(crate) fn pair_forces(
+fn pair_forces(
     law: &ContactLaw,
-    state: &State,
+    state: &Spheres,
     strain_rate: DVec3,
     dt: f64,
     (i, j): (usize, usize),
@@ -208,6 +232,7 @@ fn chunk_forces<S: PairStage>(
     load: &mut [PairLoad],
     stage: &mut S,
 ) -> PairSums {
+    let state = &Spheres::new(state);
     let (cj, cs) = (&cj[..ci.len()], &cs[..ci.len()]);
     let load = &mut load[..ci.len()];
     let shear = &mut shear[..ci.len()];
