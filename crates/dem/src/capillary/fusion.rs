@@ -8,6 +8,8 @@ use glam::DVec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use crate::par::{CHUNK, split_at_bounds};
+
 /// One bridge as seen by the fusion pass.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BridgeGeom {
@@ -115,6 +117,8 @@ pub struct FusionWorkspace {
     slots: Vec<[u32; 2]>,
     /// Next free slot per sphere while filling `ends`.
     fill: Vec<u32>,
+    /// Overlaps of each end with the other ends on its sphere.
+    count: Vec<u32>,
     fusion: Vec<u32>,
 }
 
@@ -125,7 +129,7 @@ impl FusionWorkspace {
     }
 
     /// Fusion number m of every bridge (same order as `bridges`). Deterministic and
-    /// parallel over bridges.
+    /// parallel over spheres.
     pub fn compute(&mut self, n_spheres: usize, bridges: &[BridgeGeom]) -> &[u32] {
         // Counting sort of the 2·n_b ends by sphere (CSR).
         self.start.clear();
@@ -157,25 +161,41 @@ impl FusionWorkspace {
         }
         // The trigonometry of the placed ends, in parallel (the placing is serial).
         self.ends.par_iter_mut().for_each(End::complete);
-        let (ends, start, slots) = (&self.ends, &self.start, &self.slots);
-        // Overlaps of end `slot` with the other bridges' ends on the same sphere.
-        let count_on = |k: u32, s: u32, slot: u32| -> u32 {
-            let me = &ends[slot as usize];
-            let range = start[s as usize] as usize..start[s as usize + 1] as usize;
-            ends[range]
-                .iter()
-                .filter(|e| e.bridge != k && me.overlaps(e))
-                .count() as u32
-        };
-        bridges
-            .par_iter()
-            .zip(slots.par_iter())
+        // Overlaps of each end with the other bridges' ends on its sphere, each pair of
+        // ends tested once (the test is symmetric to the bit), spheres in chunks of
+        // CHUNK in parallel: a chunk's ends are one run of `ends`.
+        let (ends, start) = (&self.ends, &self.start);
+        let bounds: Vec<u32> = (0..n_spheres)
+            .step_by(CHUNK)
+            .chain(std::iter::once(n_spheres))
+            .map(|s| start[s])
+            .collect();
+        self.count.clear();
+        self.count.resize(ends.len(), 0);
+        split_at_bounds(&mut self.count, &bounds)
+            .into_par_iter()
             .enumerate()
-            .map(|(k, (b, sl))| {
-                let k = k as u32;
-                count_on(k, b.i, sl[0]) + count_on(k, b.j, sl[1])
-            })
-            .collect_into_vec(&mut self.fusion);
+            .for_each(|(c, count)| {
+                let first = bounds[c] as usize;
+                for s in c * CHUNK..((c + 1) * CHUNK).min(n_spheres) {
+                    let on = start[s] as usize..start[s + 1] as usize;
+                    for a in on.clone() {
+                        for b in a + 1..on.end {
+                            if ends[a].bridge != ends[b].bridge && ends[a].overlaps(&ends[b]) {
+                                count[a - first] += 1;
+                                count[b - first] += 1;
+                            }
+                        }
+                    }
+                }
+            });
+        let count = &self.count;
+        self.fusion.clear();
+        self.fusion.extend(
+            self.slots
+                .iter()
+                .map(|sl| count[sl[0] as usize] + count[sl[1] as usize]),
+        );
         &self.fusion
     }
 }
