@@ -8,6 +8,7 @@ use rayon::prelude::*;
 use crate::cell::Cell;
 use crate::material::Material;
 use crate::par::split_at_bounds;
+use crate::prefetch::prefetch;
 use crate::state::State;
 use crate::stress::PairSums;
 
@@ -101,7 +102,20 @@ impl<'a> Spheres<'a> {
             radius: &state.radius[..n],
         }
     }
+
+    /// Prefetch what the law reads of sphere `j`.
+    #[inline(always)]
+    fn prefetch(&self, j: usize) {
+        prefetch(self.pos, j);
+        prefetch(self.vel, j);
+        prefetch(self.angvel, j);
+        prefetch(self.radius, j);
+    }
 }
+
+/// How many pairs ahead of the one evaluated the contact pass prefetches sphere j: it
+/// is often far from i in storage, and its first touch then comes from memory.
+const AHEAD: usize = 16;
 
 /// Whether spheres of radii `ri`, `rj` at centre distance `dist` touch or overlap.
 #[inline]
@@ -238,6 +252,9 @@ fn chunk_forces<S: PairStage>(
     let shear = &mut shear[..ci.len()];
     let mut acc = PairSums::default();
     for k in 0..ci.len() {
+        if let Some(&j) = cj.get(k + AHEAD) {
+            state.prefetch(j as usize);
+        }
         let (i, j) = (ci[k] as usize, cj[k] as usize);
         let l = state.pos[j] + cell.image_offset(cs[k]) - state.pos[i];
         // Pairs surely apart (beyond twice the touch tolerance) that no later stage

@@ -41,6 +41,7 @@ pub mod observe;
 pub mod order;
 pub mod packing_io;
 mod par;
+mod prefetch;
 pub mod psd;
 pub mod servo;
 pub mod simulation;
