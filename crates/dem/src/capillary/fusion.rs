@@ -59,6 +59,8 @@ impl FusionRule {
 #[derive(Debug, Clone, Copy)]
 struct End {
     bridge: u32,
+    /// Overlaps with the other bridges' ends on the sphere (in the struct's padding).
+    fused: u32,
     dir: DVec3,
     cos: f64,
     sin: f64,
@@ -84,6 +86,7 @@ impl End {
     fn placed(bridge: u32, dir: DVec3, delta: f64) -> End {
         End {
             bridge,
+            fused: 0,
             dir,
             cos: 1.0,
             sin: 0.0,
@@ -117,8 +120,6 @@ pub struct FusionWorkspace {
     slots: Vec<[u32; 2]>,
     /// Next free slot per sphere while filling `ends`.
     fill: Vec<u32>,
-    /// Overlaps of each end with the other ends on its sphere.
-    count: Vec<u32>,
     fusion: Vec<u32>,
 }
 
@@ -159,42 +160,40 @@ impl FusionWorkspace {
                 *slot += 1;
             }
         }
-        // The trigonometry of the placed ends, in parallel (the placing is serial).
-        self.ends.par_iter_mut().for_each(End::complete);
-        // Overlaps of each end with the other bridges' ends on its sphere, each pair of
-        // ends tested once (the test is symmetric to the bit), spheres in chunks of
-        // CHUNK in parallel: a chunk's ends are one run of `ends`.
-        let (ends, start) = (&self.ends, &self.start);
+        // In parallel over chunks of CHUNK spheres (a chunk's ends are one run of
+        // `ends`; the placing above is serial): the trigonometry of the ends, then the
+        // overlaps of each with the other bridges' ends on its sphere, each pair of ends
+        // tested once (the test is symmetric to the bit).
+        let start = &self.start;
         let bounds: Vec<u32> = (0..n_spheres)
             .step_by(CHUNK)
             .chain(std::iter::once(n_spheres))
             .map(|s| start[s])
             .collect();
-        self.count.clear();
-        self.count.resize(ends.len(), 0);
-        split_at_bounds(&mut self.count, &bounds)
+        split_at_bounds(&mut self.ends, &bounds)
             .into_par_iter()
             .enumerate()
-            .for_each(|(c, count)| {
+            .for_each(|(c, ends)| {
+                ends.iter_mut().for_each(End::complete);
                 let first = bounds[c] as usize;
                 for s in c * CHUNK..((c + 1) * CHUNK).min(n_spheres) {
-                    let on = start[s] as usize..start[s + 1] as usize;
+                    let on = start[s] as usize - first..start[s + 1] as usize - first;
                     for a in on.clone() {
                         for b in a + 1..on.end {
                             if ends[a].bridge != ends[b].bridge && ends[a].overlaps(&ends[b]) {
-                                count[a - first] += 1;
-                                count[b - first] += 1;
+                                ends[a].fused += 1;
+                                ends[b].fused += 1;
                             }
                         }
                     }
                 }
             });
-        let count = &self.count;
+        let ends = &self.ends;
         self.fusion.clear();
         self.fusion.extend(
             self.slots
                 .iter()
-                .map(|sl| count[sl[0] as usize] + count[sl[1] as usize]),
+                .map(|sl| ends[sl[0] as usize].fused + ends[sl[1] as usize].fused),
         );
         &self.fusion
     }
