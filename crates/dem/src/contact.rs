@@ -115,7 +115,7 @@ impl<'a> Spheres<'a> {
 
 /// How many pairs ahead of the one evaluated the contact pass prefetches sphere j: it
 /// is often far from i in storage, and its first touch then comes from memory.
-const AHEAD: usize = 16;
+const AHEAD: usize = 32;
 
 /// Whether spheres of radii `ri`, `rj` at centre distance `dist` touch or overlap.
 #[inline]
