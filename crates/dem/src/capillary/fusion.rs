@@ -8,7 +8,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::par::{CHUNK, split_at_bounds};
+use crate::par::{fixed_bounds, split_at_bounds};
 
 /// One bridge as seen by the fusion pass.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -160,23 +160,20 @@ impl FusionWorkspace {
                 *slot += 1;
             }
         }
-        // In parallel over chunks of CHUNK spheres (a chunk's ends are one run of
+        // In parallel over the spheres' fixed chunks (a chunk's ends are one run of
         // `ends`; the placing above is serial): the trigonometry of the ends, then the
         // overlaps of each with the other bridges' ends on its sphere, each pair of ends
         // tested once (the test is symmetric to the bit).
         let start = &self.start;
-        let bounds: Vec<u32> = (0..n_spheres)
-            .step_by(CHUNK)
-            .chain(std::iter::once(n_spheres))
-            .map(|s| start[s])
-            .collect();
+        let spheres = fixed_bounds(n_spheres);
+        let bounds: Vec<u32> = spheres.iter().map(|&s| start[s as usize]).collect();
         split_at_bounds(&mut self.ends, &bounds)
             .into_par_iter()
             .enumerate()
             .for_each(|(c, ends)| {
                 ends.iter_mut().for_each(End::complete);
                 let first = bounds[c] as usize;
-                for s in c * CHUNK..((c + 1) * CHUNK).min(n_spheres) {
+                for s in spheres[c] as usize..spheres[c + 1] as usize {
                     let on = start[s] as usize - first..start[s + 1] as usize - first;
                     for a in on.clone() {
                         for b in a + 1..on.end {
@@ -235,6 +232,20 @@ mod tests {
         // Each bridge meets the 4 bridges at 90° on each of its two spheres: m = 8.
         assert_eq!(m.len(), 81);
         assert!(m.iter().all(|&m| m == 8), "{m:?}");
+    }
+
+    #[test]
+    fn counts_hold_across_sphere_chunks() {
+        // 11³ = 1331 spheres: two parallel chunks, ends counted on both sides of the
+        // boundary; the analytic m of the simple-cubic lattice everywhere.
+        let mut ws = FusionWorkspace::new();
+        let (n, below) = simple_cubic(11, 44.9f64.to_radians());
+        assert!(n > crate::par::CHUNK);
+        assert!(ws.compute(n, &below).iter().all(|&m| m == 0));
+        let (n, above) = simple_cubic(11, 45.1f64.to_radians());
+        let m = ws.compute(n, &above);
+        assert_eq!(m.len(), 3 * 1331);
+        assert!(m.iter().all(|&m| m == 8));
     }
 
     #[test]
