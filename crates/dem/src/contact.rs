@@ -12,6 +12,9 @@ use crate::prefetch::prefetch;
 use crate::state::State;
 use crate::stress::PairSums;
 
+#[cfg(target_arch = "x86_64")]
+mod lanes;
+
 /// Gap tolerance, relative to r_i + r_j, within which two spheres count as touching:
 /// exactly touching lattice spheres stay in contact despite rounding.
 pub const TOUCH_TOLERANCE: f64 = 1e-9;
@@ -236,52 +239,119 @@ pub(crate) type PairList<'a> = (&'a [u32], &'a [u32], &'a [[i8; 3]], &'a [u32]);
 /// One chunk of the pair list: i, j and image shift.
 type ChunkPairs<'a> = (&'a [u32], &'a [u32], &'a [[i8; 3]]);
 
-/// The contact stage on one chunk of pairs (equal-length slices, so indexing them by k
-/// needs no bounds checks), with `stage` on every pair it does not pass over.
-#[inline(always)]
-fn chunk_forces<S: PairStage>(
-    (law, state, cell, dt): (&ContactLaw, &State, &Cell, f64),
-    (ci, cj, cs): ChunkPairs,
-    shear: &mut [DVec3],
-    load: &mut [PairLoad],
-    stage: &mut S,
-) -> PairSums {
-    let state = &Spheres::new(state);
-    let (cj, cs) = (&cj[..ci.len()], &cs[..ci.len()]);
-    let load = &mut load[..ci.len()];
-    let shear = &mut shear[..ci.len()];
-    let mut acc = PairSums::default();
-    for k in 0..ci.len() {
-        if let Some(&j) = cj.get(k + AHEAD) {
+/// One chunk of the pair list with what its contact pass reads: the law, the spheres,
+/// the cell, the spring time step and the pairs' i, j and image shifts, cut to one
+/// length (so indexing them by k needs no bounds checks).
+#[derive(Clone, Copy)]
+struct Chunk<'a> {
+    law: &'a ContactLaw,
+    spheres: Spheres<'a>,
+    cell: &'a Cell,
+    dt: f64,
+    ci: &'a [u32],
+    cj: &'a [u32],
+    cs: &'a [[i8; 3]],
+}
+
+impl<'a> Chunk<'a> {
+    /// The chunk of pairs `(ci, cj, cs)`.
+    #[inline(always)]
+    fn new(
+        (law, state, cell, dt): (&'a ContactLaw, &'a State, &'a Cell, f64),
+        (ci, cj, cs): ChunkPairs<'a>,
+    ) -> Self {
+        let n = ci.len();
+        Chunk {
+            law,
+            spheres: Spheres::new(state),
+            cell,
+            dt,
+            ci,
+            cj: &cj[..n],
+            cs: &cs[..n],
+        }
+    }
+
+    /// The contact stage on pair `k`, with `stage` on it unless it is passed over.
+    #[inline(always)]
+    fn pair<S: PairStage>(
+        &self,
+        k: usize,
+        shear: &mut DVec3,
+        load: &mut PairLoad,
+        stage: &mut S,
+        acc: &mut PairSums,
+    ) {
+        let state = &self.spheres;
+        if let Some(&j) = self.cj.get(k + AHEAD) {
             state.prefetch(j as usize);
         }
-        let (i, j) = (ci[k] as usize, cj[k] as usize);
-        let l = state.pos[j] + cell.image_offset(cs[k]) - state.pos[i];
+        let (i, j) = (self.ci[k] as usize, self.cj[k] as usize);
+        let l = state.pos[j] + self.cell.image_offset(self.cs[k]) - state.pos[i];
         // Pairs surely apart (beyond twice the touch tolerance) that no later stage
         // needs skip the square root and the division; the others are evaluated
         // exactly as by `branch`.
         if !stage.keeps(k) {
-            let reach = (state.radius[i] + state.radius[j]) * (1.0 + 2.0 * TOUCH_TOLERANCE);
+            let reach = (state.radius[i] + state.radius[j]) * REACH;
             if l.length_squared() > reach * reach {
-                shear[k] = DVec3::ZERO;
-                load[k] = PairLoad::default();
-                continue;
+                *shear = DVec3::ZERO;
+                *load = PairLoad::default();
+                return;
             }
         }
         let d = l.length();
         let n = l / d;
         pair_forces(
-            law,
+            self.law,
             state,
-            cell.strain_rate,
-            dt,
+            self.cell.strain_rate,
+            self.dt,
             (i, j),
             (n, d),
-            &mut shear[k],
-            &mut load[k],
-            &mut acc,
+            shear,
+            load,
+            acc,
         );
-        stage.pair(k, (i, j), n, d, &mut load[k]);
+        stage.pair(k, (i, j), n, d, load);
+    }
+}
+
+/// Centre distance, relative to r_i + r_j, beyond which a pair is surely apart: twice
+/// the touch tolerance.
+const REACH: f64 = 1.0 + 2.0 * TOUCH_TOLERANCE;
+
+/// The contact stage on one chunk of pairs, with `stage` on every pair it does not pass
+/// over: four pairs at a time in AVX2 lanes where the CPU has them (`lanes`, the same
+/// bits), one at a time otherwise.
+#[inline(always)]
+fn chunk_forces<S: PairStage>(
+    chunk: Chunk,
+    shear: &mut [DVec3],
+    load: &mut [PairLoad],
+    stage: &mut S,
+) -> PairSums {
+    #[cfg(target_arch = "x86_64")]
+    if lanes::available() {
+        // SAFETY: the CPU has AVX2, checked just above.
+        return unsafe { lanes::chunk_forces(chunk, shear, load, stage) };
+    }
+    chunk_forces_from(chunk, 0, shear, load, stage, PairSums::default())
+}
+
+/// The contact stage on pairs `first..` of a chunk, one at a time, added to `acc`.
+#[inline(always)]
+fn chunk_forces_from<S: PairStage>(
+    chunk: Chunk,
+    first: usize,
+    shear: &mut [DVec3],
+    load: &mut [PairLoad],
+    stage: &mut S,
+    mut acc: PairSums,
+) -> PairSums {
+    let n = chunk.ci.len();
+    let (shear, load) = (&mut shear[..n], &mut load[..n]);
+    for k in first..n {
+        chunk.pair(k, &mut shear[k], &mut load[k], stage, &mut acc);
     }
     acc
 }
@@ -314,10 +384,156 @@ pub(crate) fn forces<S: PairStage + Send>(
         .map(|(c, (shear, load, mut stage))| {
             let range = bounds[c] as usize..bounds[c + 1] as usize;
             let pair = (&pi[range.clone()], &pj[range.clone()], &ps[range]);
-            let sums = chunk_forces((law, state, cell, dt), pair, shear, load, &mut stage);
+            let chunk = Chunk::new((law, state, cell, dt), pair);
+            let sums = chunk_forces(chunk, shear, load, &mut stage);
             (sums, stage)
         })
         .collect();
     let (sums, stages): (Vec<PairSums>, Vec<S>) = parts.into_iter().unzip();
     (PairSums::total(&sums), stages)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// A later stage that keeps every third pair, records what it sees and adds to the
+    /// load, as the capillary stage does.
+    #[derive(Default, PartialEq, Debug)]
+    struct Record(Vec<(usize, usize, usize, [u64; 4])>);
+
+    impl PairStage for Record {
+        fn keeps(&self, k: usize) -> bool {
+            k.is_multiple_of(3)
+        }
+
+        fn pair(
+            &mut self,
+            k: usize,
+            (i, j): (usize, usize),
+            n: DVec3,
+            d: f64,
+            load: &mut PairLoad,
+        ) {
+            self.0.push((i, j, k, [n.x, n.y, n.z, d].map(f64::to_bits)));
+            load.force += n * 1e-3;
+        }
+    }
+
+    fn bits(v: DVec3) -> [u64; 3] {
+        v.to_array().map(f64::to_bits)
+    }
+
+    /// What a chunk pass gives, as bits: springs, loads, the sums and the count.
+    fn run<S: PairStage>(
+        lanes: bool,
+        chunk: Chunk,
+        shear: &[DVec3],
+        stage: &mut S,
+    ) -> (Vec<[u64; 3]>, Vec<[u64; 6]>, Vec<u64>) {
+        let mut shear = shear.to_vec();
+        let mut load = vec![PairLoad::default(); shear.len()];
+        let acc = if lanes {
+            // SAFETY: the caller checked that the CPU has AVX2.
+            unsafe { lanes::chunk_forces(chunk, &mut shear, &mut load, stage) }
+        } else {
+            chunk_forces_from(chunk, 0, &mut shear, &mut load, stage, PairSums::default())
+        };
+        let loads = load
+            .iter()
+            .map(|l| {
+                let (f, m) = (bits(l.force), bits(l.moment));
+                [f[0], f[1], f[2], m[0], m[1], m[2]]
+            })
+            .collect();
+        let t = acc.tensor.to_cols_array().map(f64::to_bits);
+        let sums = t
+            .iter()
+            .copied()
+            .chain(bits(acc.stiffness))
+            .chain([acc.count])
+            .collect();
+        (shear.iter().map(|&s| bits(s)).collect(), loads, sums)
+    }
+
+    /// The lanes give the one-pair path's bits on random pairs: touching, apart, across
+    /// the periodic boundary, sticking and sliding, with and without friction, chunks
+    /// not a multiple of four long, dry and with a stage.
+    #[test]
+    fn lanes_give_the_bits_of_one_pair_at_a_time() {
+        if !lanes::available() {
+            eprintln!("no AVX2 here: nothing to compare");
+            return;
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let size = DVec3::new(4e-3, 5e-3, 6e-3);
+        let mut cell = Cell::new(size);
+        cell.strain_rate = DVec3::new(0.1, -0.2, 0.05);
+        let (mut touching, mut listed) = (0, 0);
+        for case in 0..200 {
+            // Spheres 0..40 are the pairs' i, each j is a sphere of its own (40..80).
+            let n = 80;
+            let radii: Vec<f64> = (0..n).map(|_| rng.random_range(0.4e-3..0.6e-3)).collect();
+            let pos: Vec<DVec3> = (0..n)
+                .map(|_| DVec3::new(rng.random(), rng.random(), rng.random()) * size)
+                .collect();
+            let mut state = State::new(pos, radii, 2650.0, false);
+            let rand3 = |rng: &mut ChaCha8Rng, s: f64| {
+                DVec3::new(rng.random(), rng.random(), rng.random()) * (2.0 * s) - s
+            };
+            for i in 0..n {
+                state.vel[i] = rand3(&mut rng, 1e-2);
+                state.angvel[i] = rand3(&mut rng, 10.0);
+            }
+            let pairs = rng.random_range(0..40);
+            let (mut ci, mut cj, mut cs, mut shear) = (vec![], vec![], vec![], vec![]);
+            for p in 0..pairs {
+                let (i, j) = (rng.random_range(0..n / 2), n / 2 + p);
+                let shift = [0, 1, 2].map(|_| rng.random_range(-1..=1i8));
+                // Place j at a distance from i around contact: overlapping, exactly
+                // touching, within the tolerance or apart.
+                let rsum = state.radius[i] + state.radius[j];
+                let gap = match rng.random_range(0..4) {
+                    0 => rng.random_range(-0.05..0.0),
+                    1 => 0.0,
+                    2 => rng.random_range(0.0..3e-9),
+                    _ => rng.random_range(0.0..0.1),
+                } * rsum;
+                let dir = rand3(&mut rng, 1.0).normalize();
+                let want = state.pos[i] + dir * (rsum + gap);
+                state.pos[j] = want - cell.image_offset(shift);
+                ci.push(i as u32);
+                cj.push(j as u32);
+                cs.push(shift);
+                shear.push(rand3(&mut rng, if case % 2 == 0 { 1e-6 } else { 1.0 }));
+            }
+            for mu in [0.0, 0.5] {
+                let law = ContactLaw {
+                    young: 7e7,
+                    stiffness_ratio: 0.4,
+                    mu,
+                };
+                let chunk = Chunk::new((&law, &state, &cell, 1e-6), (&ci, &cj, &cs));
+                let dry = run(true, chunk, &shear, &mut Dry);
+                (touching, listed) = (touching + dry.2[12], listed + ci.len() as u64);
+                assert_eq!(
+                    run(true, chunk, &shear, &mut Dry),
+                    run(false, chunk, &shear, &mut Dry),
+                    "dry, case {case}, μ = {mu}"
+                );
+                let (mut a, mut b) = (Record::default(), Record::default());
+                assert_eq!(
+                    run(true, chunk, &shear, &mut a),
+                    run(false, chunk, &shear, &mut b),
+                    "stage, case {case}, μ = {mu}"
+                );
+                assert_eq!(a, b, "stage calls, case {case}, μ = {mu}");
+            }
+        }
+        // Most pairs touch: two of the four gap kinds, and a third of a third.
+        let share = touching as f64 / listed as f64;
+        assert!((0.5..0.65).contains(&share), "{touching} of {listed} touch");
+    }
 }
