@@ -59,8 +59,10 @@ pub struct PairBuffers {
     pub load: Vec<PairLoad>,
 }
 
-/// What a pair exerts: the integrator reads both halves for each of its spheres.
+/// What a pair exerts: the integrator reads both halves for each of its spheres. Six
+/// f64 in this order (`repr(C)`): the lanes store four loads as 24 f64 in a row.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[repr(C)]
 pub struct PairLoad {
     /// Total force on j (contact + capillary), −force on i (N).
     pub force: DVec3,

@@ -41,15 +41,94 @@ fn gather(v: &[f64], idx: [usize; 4]) -> __m256d {
     _mm256_setr_pd(v[idx[0]], v[idx[1]], v[idx[2]], v[idx[3]])
 }
 
-/// Lanes `v[idx[0]]`, …, `v[idx[3]]` of a slice of 3-vectors.
+/// Lanes `v[idx[0]]`, …, `v[idx[3]]` of a slice of 3-vectors: x and y of two spheres
+/// per register (two adjacent f64 each, one load), then unpacked.
 #[target_feature(enable = "avx2")]
 #[inline]
 fn gather3(v: &[DVec3], idx: [usize; 4]) -> V3 {
-    let [a, b, c, d] = [v[idx[0]], v[idx[1]], v[idx[2]], v[idx[3]]];
+    let [a, b, c, d] = [&v[idx[0]], &v[idx[1]], &v[idx[2]], &v[idx[3]]];
+    let ac = _mm256_setr_pd(a.x, a.y, c.x, c.y);
+    let bd = _mm256_setr_pd(b.x, b.y, d.x, d.y);
     V3 {
-        x: _mm256_setr_pd(a.x, b.x, c.x, d.x),
-        y: _mm256_setr_pd(a.y, b.y, c.y, d.y),
+        x: _mm256_unpacklo_pd(ac, bd),
+        y: _mm256_unpackhi_pd(ac, bd),
         z: _mm256_setr_pd(a.z, b.z, c.z, d.z),
+    }
+}
+
+/// Four 3-vectors stored in a row (12 f64) into lanes.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn load3(v: &[DVec3; 4]) -> V3 {
+    let f = v.as_ptr().cast::<f64>();
+    // SAFETY: four `repr(C)` DVec3 are 12 f64 in a row; the loads read f64 0..12.
+    let [a, b, c] = [0, 4, 8].map(|o| unsafe { _mm256_loadu_pd(f.add(o)) });
+    // a = x0 y0 z0 x1, b = y1 z1 x2 y2, c = z2 x3 y3 z3.
+    let p = _mm256_blend_pd::<0b1100>(a, b); // x0 y0 x2 y2
+    let q = _mm256_permute2f128_pd::<0x21>(a, c); // z0 x1 z2 x3
+    let r = _mm256_blend_pd::<0b1100>(b, c); // y1 z1 y3 z3
+    V3 {
+        x: _mm256_shuffle_pd::<0b1010>(p, q),
+        y: _mm256_shuffle_pd::<0b0101>(p, r),
+        z: _mm256_shuffle_pd::<0b1010>(q, r),
+    }
+}
+
+/// Lanes into four 3-vectors stored in a row (the inverse of [`load3`]).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn store3(v: V3, out: &mut [DVec3; 4]) {
+    let p = _mm256_shuffle_pd::<0b0000>(v.x, v.y); // x0 y0 x2 y2
+    let q = _mm256_shuffle_pd::<0b1010>(v.z, v.x); // z0 x1 z2 x3
+    let r = _mm256_shuffle_pd::<0b1111>(v.y, v.z); // y1 z1 y3 z3
+    let a = _mm256_permute2f128_pd::<0x20>(p, q);
+    let b = _mm256_permute2f128_pd::<0x30>(r, p);
+    let c = _mm256_permute2f128_pd::<0x31>(q, r);
+    let f = out.as_mut_ptr().cast::<f64>();
+    for (o, w) in [(0, a), (4, b), (8, c)] {
+        // SAFETY: four `repr(C)` DVec3 are 12 f64 in a row; the stores write f64 0..12.
+        unsafe { _mm256_storeu_pd(f.add(o), w) };
+    }
+}
+
+/// The 4 × 4 transpose: lane p of the result is the lanes p of `m`.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn transpose(m: [__m256d; 4]) -> [__m256d; 4] {
+    let t0 = _mm256_unpacklo_pd(m[0], m[1]); // a0 b0 a2 b2
+    let t1 = _mm256_unpackhi_pd(m[0], m[1]); // a1 b1 a3 b3
+    let t2 = _mm256_unpacklo_pd(m[2], m[3]); // c0 d0 c2 d2
+    let t3 = _mm256_unpackhi_pd(m[2], m[3]); // c1 d1 c3 d3
+    [
+        _mm256_permute2f128_pd::<0x20>(t0, t2),
+        _mm256_permute2f128_pd::<0x20>(t1, t3),
+        _mm256_permute2f128_pd::<0x31>(t0, t2),
+        _mm256_permute2f128_pd::<0x31>(t1, t3),
+    ]
+}
+
+/// Force and moment lanes into four pair loads stored in a row (24 f64).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn store_loads(f: V3, m: V3, out: &mut [PairLoad; 4]) {
+    // Per pair: fx fy fz mx in one register, my mz in the half of another.
+    let head = transpose([f.x, f.y, f.z, m.x]);
+    let lo = _mm256_unpacklo_pd(m.y, m.z); // my0 mz0 my2 mz2
+    let hi = _mm256_unpackhi_pd(m.y, m.z); // my1 mz1 my3 mz3
+    let tail = [
+        _mm256_castpd256_pd128(lo),
+        _mm256_castpd256_pd128(hi),
+        _mm256_extractf128_pd::<1>(lo),
+        _mm256_extractf128_pd::<1>(hi),
+    ];
+    let g = out.as_mut_ptr().cast::<f64>();
+    for p in 0..4 {
+        // SAFETY: four `repr(C)` PairLoads are 24 f64 in a row; pair p's stores write
+        // f64 6p..6p + 6.
+        unsafe {
+            _mm256_storeu_pd(g.add(6 * p), head[p]);
+            _mm_storeu_pd(g.add(6 * p + 4), tail[p]);
+        }
     }
 }
 
@@ -182,7 +261,7 @@ pub(super) unsafe fn chunk_forces<S: PairStage>(
 ) -> PairSums {
     let n = chunk.ci.len();
     let (shear, load) = (&mut shear[..n], &mut load[..n]);
-    let mut acc = PairSums::default();
+    let mut acc = LaneSums::new();
     let whole = n - n % 4;
     for k in (0..whole).step_by(4) {
         let (shear, load) = (&mut shear[k..k + 4], &mut load[k..k + 4]);
@@ -195,7 +274,7 @@ pub(super) unsafe fn chunk_forces<S: PairStage>(
             &mut acc,
         );
     }
-    chunk_forces_from(chunk, whole, shear, load, stage, acc)
+    chunk_forces_from(chunk, whole, shear, load, stage, acc.sums())
 }
 
 /// The contact stage on pairs `k..k + 4` of the chunk: what [`Chunk::pair`] does to
@@ -208,7 +287,7 @@ fn quad<S: PairStage>(
     shear: &mut [DVec3; 4],
     load: &mut [PairLoad; 4],
     stage: &mut S,
-    acc: &mut PairSums,
+    acc: &mut LaneSums,
 ) {
     let s = &chunk.spheres;
     for p in 0..4 {
@@ -281,7 +360,7 @@ fn quad<S: PairStage>(
             ),
         );
         let vt = sub(v, scale(n, dot(v, n)));
-        let old = gather3(&shear[..], [0, 1, 2, 3]);
+        let old = load3(shear);
         let step = _mm256_mul_pd(
             _mm256_mul_pd(_mm256_set1_pd(law.stiffness_ratio), kn),
             _mm256_set1_pd(chunk.dt),
@@ -295,17 +374,10 @@ fn quad<S: PairStage>(
     };
     let fs = keep(fs, touch_mask);
     let f = keep(add(scale(n, fn_), fs), touch_mask);
-    let moment = keep(cross(n, fs), touch_mask);
-    *shear = scatter3(fs);
-    let (f4, m4) = (scatter3(f), scatter3(moment));
-    for p in 0..4 {
-        load[p] = PairLoad {
-            force: f4[p],
-            moment: m4[p],
-        };
-    }
+    store3(fs, shear);
+    store_loads(f, keep(cross(n, fs), touch_mask), load);
     if touch != 0 {
-        add_pairs(acc, f, n, d, kn, touch);
+        add_pairs(acc, f, ln, n, d, kn, touch_mask);
     }
     let (n4, d4) = (scatter3(n), lanes(d));
     for p in 0..4 {
@@ -324,22 +396,63 @@ fn lane_mask(bits: i32) -> __m256d {
     _mm256_castsi256_pd(m)
 }
 
-/// [`PairSums::add_pair`] of each lane in `touch`, in lane order: the products in
-/// lanes, the sums one pair after another (the bits of a sequential sum).
-#[target_feature(enable = "avx2")]
-#[inline]
-fn add_pairs(acc: &mut PairSums, f: V3, n: V3, d: __m256d, kn: __m256d, touch: i32) {
-    let l = scale(n, d);
-    let cols = [l.x, l.y, l.z].map(|c| scatter3(scale(f, c)));
-    let n2 = mul(n, n);
-    let stiff = scatter3(scale(mul(n2, n2), _mm256_mul_pd(_mm256_mul_pd(kn, d), d)));
-    for p in 0..4 {
-        if touch & (1 << p) != 0 {
-            acc.tensor.x_axis += cols[0][p];
-            acc.tensor.y_axis += cols[1][p];
-            acc.tensor.z_axis += cols[2][p];
-            acc.stiffness += stiff[p];
-            acc.count += 1;
+/// Running [`PairSums`] of a chunk in lanes: the nine tensor entries column by column,
+/// then the three stiffness terms, and the count.
+pub(super) struct LaneSums {
+    entries: [__m256d; 3],
+    count: u64,
+}
+
+impl LaneSums {
+    /// No pairs yet.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn new() -> Self {
+        LaneSums {
+            entries: [_mm256_setzero_pd(); 3],
+            count: 0,
         }
     }
+
+    /// As pair sums.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    fn sums(&self) -> PairSums {
+        let [a, b, c] = self.entries.map(|e| lanes(e));
+        PairSums {
+            tensor: glam::DMat3::from_cols_array(&[
+                a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3], c[0],
+            ]),
+            stiffness: DVec3::new(c[1], c[2], c[3]),
+            count: self.count,
+        }
+    }
+}
+
+/// [`PairSums::add_pair`] of each lane in `touch`, in lane order: the products in
+/// lanes, turned into one register of entries per pair, added pair after pair (the
+/// bits of the sequential sum). A lane not in `touch` adds −0, which changes no sum.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn add_pairs(acc: &mut LaneSums, f: V3, l: V3, n: V3, d: __m256d, kn: __m256d, touch: __m256d) {
+    let n2 = mul(n, n);
+    let stiff = scale(mul(n2, n2), _mm256_mul_pd(_mm256_mul_pd(kn, d), d));
+    let [c0, c1, c2] = [l.x, l.y, l.z].map(|c| scale(f, c));
+    let products = [
+        [c0.x, c0.y, c0.z, c1.x],
+        [c1.y, c1.z, c2.x, c2.y],
+        [c2.z, stiff.x, stiff.y, stiff.z],
+    ];
+    let minus_zero = _mm256_set1_pd(-0.0);
+    let mut per_pair = [[minus_zero; 4]; 3];
+    for (b, block) in products.into_iter().enumerate() {
+        let masked = block.map(|e| _mm256_blendv_pd(minus_zero, e, touch));
+        per_pair[b] = transpose(masked);
+    }
+    for p in 0..4 {
+        for (e, pair) in acc.entries.iter_mut().zip(&per_pair) {
+            *e = _mm256_add_pd(*e, pair[p]);
+        }
+    }
+    acc.count += u64::from(_mm256_movemask_pd(touch).count_ones());
 }
