@@ -333,7 +333,7 @@ fn chunk_forces<S: PairStage>(
     stage: &mut S,
 ) -> PairSums {
     #[cfg(target_arch = "x86_64")]
-    if lanes::available() {
+    if crate::lanes::available() {
         // SAFETY: the CPU has AVX2, checked just above.
         return unsafe { lanes::chunk_forces(chunk, shear, load, stage) };
     }
@@ -395,7 +395,7 @@ pub(crate) fn forces<S: PairStage + Send>(
     (PairSums::total(&sums), stages)
 }
 
-#[cfg(test)]
+#[cfg(all(test, target_arch = "x86_64"))]
 mod tests {
     use super::*;
     use rand::{RngExt, SeedableRng};
@@ -465,7 +465,7 @@ mod tests {
     /// not a multiple of four long, dry and with a stage.
     #[test]
     fn lanes_give_the_bits_of_one_pair_at_a_time() {
-        if !lanes::available() {
+        if !crate::lanes::available() {
             eprintln!("no AVX2 here: nothing to compare");
             return;
         }

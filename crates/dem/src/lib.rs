@@ -34,6 +34,8 @@ pub mod damping;
 pub mod equilibrium;
 pub mod generate;
 pub mod integrator;
+#[cfg(target_arch = "x86_64")]
+mod lanes;
 pub mod lattice;
 pub mod material;
 pub mod neighbours;

@@ -1,111 +1,17 @@
-//! The contact law on four pairs at once, in the four f64 lanes of an AVX2 register:
-//! the same IEEE operations in the same order as [`super::pair_forces`] (no fused
-//! multiply-add), so the same bits, with about a quarter of its arithmetic instructions
-//! (docs/performance.md, "Session 10").
+//! The contact law on four pairs at once, in AVX2 lanes (`crate::lanes`): the same IEEE
+//! operations in the same order as [`super::pair_forces`], so the same bits, with about a
+//! quarter of its arithmetic instructions (docs/performance.md, "Session 10").
 
 use std::arch::x86_64::*;
 
 use glam::DVec3;
 
 use super::{Chunk, PairLoad, PairStage, REACH, TOUCH_TOLERANCE, chunk_forces_from};
+use crate::lanes::{
+    V3, add, cross, div, dot, gather, gather3, keep, lanes, load3, mul, scale, scatter3, select,
+    splat3, store3, sub, transpose,
+};
 use crate::stress::PairSums;
-
-/// Whether this CPU has AVX2 (detected once, then cached by std).
-#[inline(always)]
-pub(super) fn available() -> bool {
-    is_x86_feature_detected!("avx2")
-}
-
-/// A 3-vector in each of four lanes.
-#[derive(Clone, Copy)]
-struct V3 {
-    x: __m256d,
-    y: __m256d,
-    z: __m256d,
-}
-
-/// The four lanes of `v` as an array.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn lanes(v: __m256d) -> [f64; 4] {
-    let mut a = [0.0; 4];
-    // SAFETY: `a` holds four f64, the 32 bytes the unaligned store writes.
-    unsafe { _mm256_storeu_pd(a.as_mut_ptr(), v) };
-    a
-}
-
-/// Lanes `v[idx[0]]`, …, `v[idx[3]]`.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn gather(v: &[f64], idx: [usize; 4]) -> __m256d {
-    _mm256_setr_pd(v[idx[0]], v[idx[1]], v[idx[2]], v[idx[3]])
-}
-
-/// Lanes `v[idx[0]]`, …, `v[idx[3]]` of a slice of 3-vectors: x and y of two spheres
-/// per register (two adjacent f64 each, one load), then unpacked.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn gather3(v: &[DVec3], idx: [usize; 4]) -> V3 {
-    let [a, b, c, d] = [&v[idx[0]], &v[idx[1]], &v[idx[2]], &v[idx[3]]];
-    let ac = _mm256_setr_pd(a.x, a.y, c.x, c.y);
-    let bd = _mm256_setr_pd(b.x, b.y, d.x, d.y);
-    V3 {
-        x: _mm256_unpacklo_pd(ac, bd),
-        y: _mm256_unpackhi_pd(ac, bd),
-        z: _mm256_setr_pd(a.z, b.z, c.z, d.z),
-    }
-}
-
-/// Four 3-vectors stored in a row (12 f64) into lanes.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn load3(v: &[DVec3; 4]) -> V3 {
-    let f = v.as_ptr().cast::<f64>();
-    // SAFETY: four `repr(C)` DVec3 are 12 f64 in a row; the loads read f64 0..12.
-    let [a, b, c] = [0, 4, 8].map(|o| unsafe { _mm256_loadu_pd(f.add(o)) });
-    // a = x0 y0 z0 x1, b = y1 z1 x2 y2, c = z2 x3 y3 z3.
-    let p = _mm256_blend_pd::<0b1100>(a, b); // x0 y0 x2 y2
-    let q = _mm256_permute2f128_pd::<0x21>(a, c); // z0 x1 z2 x3
-    let r = _mm256_blend_pd::<0b1100>(b, c); // y1 z1 y3 z3
-    V3 {
-        x: _mm256_shuffle_pd::<0b1010>(p, q),
-        y: _mm256_shuffle_pd::<0b0101>(p, r),
-        z: _mm256_shuffle_pd::<0b1010>(q, r),
-    }
-}
-
-/// Lanes into four 3-vectors stored in a row (the inverse of [`load3`]).
-#[target_feature(enable = "avx2")]
-#[inline]
-fn store3(v: V3, out: &mut [DVec3; 4]) {
-    let p = _mm256_shuffle_pd::<0b0000>(v.x, v.y); // x0 y0 x2 y2
-    let q = _mm256_shuffle_pd::<0b1010>(v.z, v.x); // z0 x1 z2 x3
-    let r = _mm256_shuffle_pd::<0b1111>(v.y, v.z); // y1 z1 y3 z3
-    let a = _mm256_permute2f128_pd::<0x20>(p, q);
-    let b = _mm256_permute2f128_pd::<0x30>(r, p);
-    let c = _mm256_permute2f128_pd::<0x31>(q, r);
-    let f = out.as_mut_ptr().cast::<f64>();
-    for (o, w) in [(0, a), (4, b), (8, c)] {
-        // SAFETY: four `repr(C)` DVec3 are 12 f64 in a row; the stores write f64 0..12.
-        unsafe { _mm256_storeu_pd(f.add(o), w) };
-    }
-}
-
-/// The 4 × 4 transpose: lane p of the result is the lanes p of `m`.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn transpose(m: [__m256d; 4]) -> [__m256d; 4] {
-    let t0 = _mm256_unpacklo_pd(m[0], m[1]); // a0 b0 a2 b2
-    let t1 = _mm256_unpackhi_pd(m[0], m[1]); // a1 b1 a3 b3
-    let t2 = _mm256_unpacklo_pd(m[2], m[3]); // c0 d0 c2 d2
-    let t3 = _mm256_unpackhi_pd(m[2], m[3]); // c1 d1 c3 d3
-    [
-        _mm256_permute2f128_pd::<0x20>(t0, t2),
-        _mm256_permute2f128_pd::<0x20>(t1, t3),
-        _mm256_permute2f128_pd::<0x31>(t0, t2),
-        _mm256_permute2f128_pd::<0x31>(t1, t3),
-    ]
-}
 
 /// Force and moment lanes into four pair loads stored in a row (24 f64).
 #[target_feature(enable = "avx2")]
@@ -129,121 +35,6 @@ fn store_loads(f: V3, m: V3, out: &mut [PairLoad; 4]) {
             _mm256_storeu_pd(g.add(6 * p), head[p]);
             _mm_storeu_pd(g.add(6 * p + 4), tail[p]);
         }
-    }
-}
-
-/// The four 3-vectors of `v`, lane by lane.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn scatter3(v: V3) -> [DVec3; 4] {
-    let (x, y, z) = (lanes(v.x), lanes(v.y), lanes(v.z));
-    [0, 1, 2, 3].map(|p| DVec3::new(x[p], y[p], z[p]))
-}
-
-/// `v` in every lane.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn splat3(v: DVec3) -> V3 {
-    V3 {
-        x: _mm256_set1_pd(v.x),
-        y: _mm256_set1_pd(v.y),
-        z: _mm256_set1_pd(v.z),
-    }
-}
-
-/// a + b, component by component.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn add(a: V3, b: V3) -> V3 {
-    V3 {
-        x: _mm256_add_pd(a.x, b.x),
-        y: _mm256_add_pd(a.y, b.y),
-        z: _mm256_add_pd(a.z, b.z),
-    }
-}
-
-/// a − b, component by component.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn sub(a: V3, b: V3) -> V3 {
-    V3 {
-        x: _mm256_sub_pd(a.x, b.x),
-        y: _mm256_sub_pd(a.y, b.y),
-        z: _mm256_sub_pd(a.z, b.z),
-    }
-}
-
-/// a ∘ b, component by component.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn mul(a: V3, b: V3) -> V3 {
-    V3 {
-        x: _mm256_mul_pd(a.x, b.x),
-        y: _mm256_mul_pd(a.y, b.y),
-        z: _mm256_mul_pd(a.z, b.z),
-    }
-}
-
-/// a·s, each lane's vector by its lane's scalar.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn scale(a: V3, s: __m256d) -> V3 {
-    V3 {
-        x: _mm256_mul_pd(a.x, s),
-        y: _mm256_mul_pd(a.y, s),
-        z: _mm256_mul_pd(a.z, s),
-    }
-}
-
-/// a / s, each lane's vector by its lane's scalar.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn div(a: V3, s: __m256d) -> V3 {
-    V3 {
-        x: _mm256_div_pd(a.x, s),
-        y: _mm256_div_pd(a.y, s),
-        z: _mm256_div_pd(a.z, s),
-    }
-}
-
-/// a·b, summed as glam's `dot`: (x + y) + z.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn dot(a: V3, b: V3) -> __m256d {
-    let xy = _mm256_add_pd(_mm256_mul_pd(a.x, b.x), _mm256_mul_pd(a.y, b.y));
-    _mm256_add_pd(xy, _mm256_mul_pd(a.z, b.z))
-}
-
-/// a × b, term by term as glam's `cross`.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn cross(a: V3, b: V3) -> V3 {
-    V3 {
-        x: _mm256_sub_pd(_mm256_mul_pd(a.y, b.z), _mm256_mul_pd(b.y, a.z)),
-        y: _mm256_sub_pd(_mm256_mul_pd(a.z, b.x), _mm256_mul_pd(b.z, a.x)),
-        z: _mm256_sub_pd(_mm256_mul_pd(a.x, b.y), _mm256_mul_pd(b.x, a.y)),
-    }
-}
-
-/// `a` in the lanes of `mask` (all bits set), +0 elsewhere.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn keep(a: V3, mask: __m256d) -> V3 {
-    V3 {
-        x: _mm256_and_pd(a.x, mask),
-        y: _mm256_and_pd(a.y, mask),
-        z: _mm256_and_pd(a.z, mask),
-    }
-}
-
-/// `b` in the lanes of `mask`, `a` elsewhere.
-#[target_feature(enable = "avx2")]
-#[inline]
-fn select(a: V3, b: V3, mask: __m256d) -> V3 {
-    V3 {
-        x: _mm256_blendv_pd(a.x, b.x, mask),
-        y: _mm256_blendv_pd(a.y, b.y, mask),
-        z: _mm256_blendv_pd(a.z, b.z, mask),
     }
 }
 
