@@ -11,6 +11,9 @@ use crate::neighbours::Adjacency;
 use crate::par::CHUNK;
 use crate::state::{State, inverse_mass_inertia};
 
+#[cfg(target_arch = "x86_64")]
+mod lanes;
+
 /// What one integration step reads besides the state.
 #[derive(Debug, Clone, Copy)]
 pub struct StepInput<'a> {
@@ -34,10 +37,25 @@ pub struct StepInput<'a> {
 /// in place and not kept) and returns the two largest squared non-affine displacements
 /// of distinct spheres since the last neighbour-list build (largest first).
 pub fn step(state: &mut State, cell: &mut Cell, input: &StepInput) -> [f64; 2] {
+    #[cfg(target_arch = "x86_64")]
+    let in_lanes = crate::lanes::available();
+    #[cfg(not(target_arch = "x86_64"))]
+    let in_lanes = false;
+    advance(state, cell, input, in_lanes)
+}
+
+/// [`step`], four spheres at a time in AVX2 lanes where `in_lanes` (the CPU must have
+/// AVX2 then), one at a time otherwise: the same bits either way.
+fn advance(state: &mut State, cell: &mut Cell, input: &StepInput, in_lanes: bool) -> [f64; 2] {
     let dt = input.dt;
     let scale = DVec3::ONE + cell.strain_rate * dt;
     let new_size = cell.size * scale;
-    let ref_scale = new_size / input.reference_size;
+    let leap = Leap {
+        dt,
+        damping: input.damping,
+        scale,
+        ref_scale: new_size / input.reference_size,
+    };
     let (radius, mass, fixed) = (&state.radius, &state.mass, &state.fixed);
     let maxima: Vec<[f64; 2]> = (
         state.pos.par_chunks_mut(CHUNK),
@@ -58,38 +76,69 @@ pub fn step(state: &mut State, cell: &mut Cell, input: &StepInput) -> [f64; 2] {
             // The fixed spheres of this chunk, ascending.
             let mut fixed = &fixed[fixed.partition_point(|&f| (f as usize) < range.start)
                 ..fixed.partition_point(|&f| (f as usize) < range.end)];
-            let adj = input.adjacency;
-            let as_j = &adj.as_j_start[range.start..=range.end];
-            let as_i = &adj.as_i_start[range.start..=range.end];
+            let loads = Loads::new(input, range.clone());
             let mut top = [0.0f64; 2];
-            for k in 0..n {
-                let mut f = DVec3::ZERO;
-                let mut m = DVec3::ZERO;
-                // In ascending pair order: the pairs where k is j, then those where it is i.
-                for &p in &adj.as_j[as_j[k] as usize..as_j[k + 1] as usize] {
-                    let load = input.pair_load[p as usize];
-                    f += load.force;
-                    m += load.moment;
+            let mut k = 0;
+            // Four spheres at a time in AVX2 lanes (the same bits), but where one of the
+            // four is fixed.
+            #[cfg(target_arch = "x86_64")]
+            while in_lanes && k + 4 <= n {
+                let next_fixed = fixed.first().map_or(usize::MAX, |&f| f as usize);
+                if next_fixed >= range.start + k + 4 {
+                    let mut moment = [DVec3::ZERO; 4];
+                    for (p, m) in moment.iter_mut().enumerate() {
+                        (force[k + p], *m) = loads.resultant(k + p);
+                    }
+                    let four = k..k + 4;
+                    // SAFETY: the CPU has AVX2 (`in_lanes`, as the caller promised).
+                    let d2 = unsafe {
+                        lanes::leap(
+                            &leap,
+                            (force[four.clone()].try_into().unwrap(), &moment),
+                            (
+                                radius[four.clone()].try_into().unwrap(),
+                                mass[four.clone()].try_into().unwrap(),
+                            ),
+                            (
+                                (&mut pos[four.clone()]).try_into().unwrap(),
+                                (&mut vel[four.clone()]).try_into().unwrap(),
+                                (&mut angvel[four.clone()]).try_into().unwrap(),
+                            ),
+                            reference[four].try_into().unwrap(),
+                        )
+                    };
+                    top = d2.into_iter().fold(top, largest_two);
+                    k += 4;
+                    continue;
                 }
-                for load in &input.pair_load[as_i[k] as usize..as_i[k + 1] as usize] {
-                    f -= load.force;
-                    m += load.moment;
+                for _ in 0..4 {
+                    let (f, m) = loads.resultant(k);
+                    force[k] = f;
+                    let d2 = leap.sphere(
+                        k,
+                        (f, m),
+                        (radius, mass),
+                        (&mut fixed, range.start),
+                        (pos, vel, angvel),
+                        reference,
+                    );
+                    top = largest_two(top, d2);
+                    k += 1;
                 }
-                let t = m * -radius[k];
+            }
+            while k < n {
+                let (f, m) = loads.resultant(k);
                 force[k] = f;
-                let (im, ii) = if fixed.first() == Some(&((range.start + k) as u32)) {
-                    fixed = &fixed[1..];
-                    (0.0, 0.0)
-                } else {
-                    inverse_mass_inertia(mass[k], radius[k])
-                };
-                let v_now = vel[k] + f * (0.5 * dt * im);
-                vel[k] += cundall(f, v_now, input.damping) * (dt * im);
-                let w_now = angvel[k] + t * (0.5 * dt * ii);
-                angvel[k] += cundall(t, w_now, input.damping) * (dt * ii);
-                let x = (pos[k] + vel[k] * dt) * scale;
-                pos[k] = x;
-                top = largest_two(top, (x - reference[k] * ref_scale).length_squared());
+                let d2 = leap.sphere(
+                    k,
+                    (f, m),
+                    (radius, mass),
+                    (&mut fixed, range.start),
+                    (pos, vel, angvel),
+                    reference,
+                );
+                top = largest_two(top, d2);
+                k += 1;
             }
             top
         })
@@ -100,6 +149,95 @@ pub fn step(state: &mut State, cell: &mut Cell, input: &StepInput) -> [f64; 2] {
         .fold([0.0; 2], |t, [a, b]| largest_two(largest_two(t, a), b))
 }
 
+/// The constants of one leapfrog step.
+#[derive(Debug, Clone, Copy)]
+struct Leap {
+    /// Time step (s).
+    dt: f64,
+    /// Cundall damping coefficient.
+    damping: f64,
+    /// 1 + ε̇·dt per axis: the cell's affine stretch over the step.
+    scale: DVec3,
+    /// New cell size over the cell size at the last neighbour-list build.
+    ref_scale: DVec3,
+}
+
+/// Type of the per-sphere arrays of a chunk that one step advances.
+type Motion<'a> = (&'a mut [DVec3], &'a mut [DVec3], &'a mut [DVec3]);
+
+impl Leap {
+    /// Advance sphere k of a chunk (resultant force `f` and moment sum `m`): damped
+    /// velocities, new position; returns its squared non-affine displacement since
+    /// the last neighbour-list build. The chunk's next fixed spheres are `fixed`
+    /// (consumed as passed; `first` is the chunk's first sphere).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn sphere(
+        &self,
+        k: usize,
+        (f, m): (DVec3, DVec3),
+        (radius, mass): (&[f64], &[f64]),
+        (fixed, first): (&mut &[u32], usize),
+        (pos, vel, angvel): Motion,
+        reference: &[DVec3],
+    ) -> f64 {
+        let dt = self.dt;
+        let t = m * -radius[k];
+        let (im, ii) = if fixed.first() == Some(&((first + k) as u32)) {
+            *fixed = &fixed[1..];
+            (0.0, 0.0)
+        } else {
+            inverse_mass_inertia(mass[k], radius[k])
+        };
+        let v_now = vel[k] + f * (0.5 * dt * im);
+        vel[k] += cundall(f, v_now, self.damping) * (dt * im);
+        let w_now = angvel[k] + t * (0.5 * dt * ii);
+        angvel[k] += cundall(t, w_now, self.damping) * (dt * ii);
+        let x = (pos[k] + vel[k] * dt) * self.scale;
+        pos[k] = x;
+        (x - reference[k] * self.ref_scale).length_squared()
+    }
+}
+
+/// The pair loads of a chunk's spheres, as the adjacency lists them.
+struct Loads<'a> {
+    pair_load: &'a [PairLoad],
+    as_j: &'a [u32],
+    as_j_start: &'a [u32],
+    as_i_start: &'a [u32],
+}
+
+impl<'a> Loads<'a> {
+    /// The loads of spheres `range`.
+    fn new(input: &StepInput<'a>, range: std::ops::Range<usize>) -> Self {
+        let adj = input.adjacency;
+        Loads {
+            pair_load: input.pair_load,
+            as_j: &adj.as_j,
+            as_j_start: &adj.as_j_start[range.start..=range.end],
+            as_i_start: &adj.as_i_start[range.start..=range.end],
+        }
+    }
+
+    /// Resultant force and moment sum of sphere k of the chunk, in ascending pair
+    /// order: the pairs where k is j, then those where it is i.
+    #[inline(always)]
+    fn resultant(&self, k: usize) -> (DVec3, DVec3) {
+        let (mut f, mut m) = (DVec3::ZERO, DVec3::ZERO);
+        let (as_j, as_i) = (self.as_j_start, self.as_i_start);
+        for &p in &self.as_j[as_j[k] as usize..as_j[k + 1] as usize] {
+            let load = self.pair_load[p as usize];
+            f += load.force;
+            m += load.moment;
+        }
+        for load in &self.pair_load[as_i[k] as usize..as_i[k + 1] as usize] {
+            f -= load.force;
+            m += load.moment;
+        }
+        (f, m)
+    }
+}
+
 /// The two largest of `top` (largest first) and `v`.
 #[inline]
 fn largest_two(top: [f64; 2], v: f64) -> [f64; 2] {
@@ -107,5 +245,110 @@ fn largest_two(top: [f64; 2], v: f64) -> [f64; 2] {
         [v, top[0]]
     } else {
         [top[0], top[1].max(v)]
+    }
+}
+
+#[cfg(all(test, target_arch = "x86_64"))]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// The lanes give the one-at-a-time bits: 2,100 spheres (two chunks and a tail
+    /// that is not four long), some fixed, random pair loads and adjacency.
+    #[test]
+    fn lanes_give_the_bits_of_one_sphere_at_a_time() {
+        if !crate::lanes::available() {
+            eprintln!("no AVX2 here: nothing to compare");
+            return;
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let n = 2100;
+        let mut r3 = |s: f64| DVec3::new(rng.random(), rng.random(), rng.random()) * s;
+        let pos: Vec<DVec3> = (0..n).map(|_| r3(1e-2)).collect();
+        let mut state = State::new(pos.clone(), vec![0.0; n], 2650.0, false);
+        let reference: Vec<DVec3> = pos.iter().map(|&x| x + r3(1e-5)).collect();
+        for i in 0..n {
+            state.vel[i] = r3(2e-2) - 1e-2;
+            state.angvel[i] = r3(20.0) - 10.0;
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        for i in 0..n {
+            state.radius[i] = rng.random_range(4e-4..6e-4);
+            state.mass[i] = rng.random_range(1e-7..1e-6);
+        }
+        for i in [0, 1, 2, 3, 5, 1023, 1024, 1500, 2098] {
+            state.set_fixed(i, true);
+        }
+        // Pairs in ascending i, one to three per sphere, each with a random j and a
+        // random load: every sphere has a resultant.
+        let (mut pi, mut pj) = (vec![], vec![]);
+        for i in 0..n {
+            for _ in 0..rng.random_range(1..4) {
+                pi.push(i as u32);
+                pj.push(rng.random_range(0..n) as u32);
+            }
+        }
+        let mut load = vec![];
+        for _ in 0..pi.len() {
+            let f = DVec3::new(rng.random(), rng.random(), rng.random()) - 0.5;
+            let m = DVec3::new(rng.random(), rng.random(), rng.random()) - 0.5;
+            load.push(PairLoad {
+                force: f,
+                moment: m * 1e-4,
+            });
+        }
+        let starts = |key: &[u32]| {
+            let mut s = vec![0u32; n + 1];
+            for &k in key {
+                s[k as usize + 1] += 1;
+            }
+            for k in 0..n {
+                s[k + 1] += s[k];
+            }
+            s
+        };
+        let as_j_start = starts(&pj);
+        let mut as_j: Vec<u32> = (0..pj.len() as u32).collect();
+        as_j.sort_by_key(|&p| pj[p as usize]);
+        let adjacency = Adjacency {
+            as_i_start: starts(&pi),
+            as_j_start,
+            as_j,
+        };
+        let mut cell = Cell::new(DVec3::splat(1e-2));
+        cell.strain_rate = DVec3::new(1e-2, -2e-2, 5e-3);
+        let input = StepInput {
+            dt: 1e-6,
+            damping: 0.2,
+            adjacency: &adjacency,
+            pair_load: &load,
+            reference: &reference,
+            reference_size: DVec3::splat(0.99e-2),
+        };
+        let bits = |s: &State, c: &Cell, top: [f64; 2]| {
+            let v3 = |v: &[DVec3]| {
+                v.iter()
+                    .flat_map(|x| x.to_array())
+                    .map(f64::to_bits)
+                    .collect::<Vec<_>>()
+            };
+            let mut b = [v3(&s.pos), v3(&s.vel), v3(&s.angvel), v3(&s.force)].concat();
+            b.extend(c.size.to_array().map(f64::to_bits));
+            b.extend(top.map(f64::to_bits));
+            b
+        };
+        let (mut one, mut four) = (state.clone(), state.clone());
+        let (mut c1, mut c4) = (cell, cell);
+        let t1 = advance(&mut one, &mut c1, &input, false);
+        let t4 = advance(&mut four, &mut c4, &input, true);
+        assert!(
+            bits(&one, &c1, t1) == bits(&four, &c4, t4),
+            "lanes and one at a time differ"
+        );
+        // The fixed spheres keep their velocities, the others change theirs.
+        for (i, (v, v0)) in four.vel.iter().zip(&state.vel).enumerate() {
+            assert_eq!(v == v0, state.fixed.contains(&(i as u32)), "sphere {i}");
+        }
     }
 }

@@ -1,0 +1,81 @@
+//! The leapfrog step of four spheres at once, in AVX2 lanes (`crate::lanes`): the same
+//! IEEE operations in the same order as [`super::Leap::sphere`] on a sphere that is not
+//! fixed, so the same bits (docs/performance.md, "Session 10").
+
+use std::arch::x86_64::*;
+
+use glam::DVec3;
+
+use super::Leap;
+use crate::lanes::{V3, add, dot, lanes, load3, mul, scale, splat3, store3, sub};
+
+/// Cundall's damped force of [`crate::damping::cundall`] in lanes: each component
+/// F_k·(1 − λ·sign(F_k·v_k)).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn cundall(f: V3, v: V3, lambda: __m256d) -> V3 {
+    let one = _mm256_set1_pd(1.0);
+    let zero = _mm256_setzero_pd();
+    let damp = |f: __m256d, v: __m256d| {
+        let fv = _mm256_mul_pd(f, v);
+        let sign = _mm256_sub_pd(
+            _mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(fv, zero), one),
+            _mm256_and_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(fv, zero), one),
+        );
+        _mm256_mul_pd(f, _mm256_sub_pd(one, _mm256_mul_pd(sign, lambda)))
+    };
+    V3 {
+        x: damp(f.x, v.x),
+        y: damp(f.y, v.y),
+        z: damp(f.z, v.z),
+    }
+}
+
+/// Four f64 in a row into lanes.
+#[target_feature(enable = "avx2")]
+#[inline]
+fn load(v: &[f64; 4]) -> __m256d {
+    _mm256_setr_pd(v[0], v[1], v[2], v[3])
+}
+
+/// [`Leap::sphere`] on four spheres in a row, none fixed: resultant forces `f` and
+/// moment sums `m`, radii and masses, positions, velocities and angular velocities
+/// (advanced in place), positions at the last neighbour-list build; returns the four
+/// squared non-affine displacements.
+///
+/// # Safety
+/// The CPU must have AVX2 (`crate::lanes::available`).
+#[allow(clippy::type_complexity)]
+#[target_feature(enable = "avx2")]
+pub(super) unsafe fn leap(
+    leap: &Leap,
+    (f, m): (&[DVec3; 4], &[DVec3; 4]),
+    (radius, mass): (&[f64; 4], &[f64; 4]),
+    (pos, vel, angvel): (&mut [DVec3; 4], &mut [DVec3; 4], &mut [DVec3; 4]),
+    reference: &[DVec3; 4],
+) -> [f64; 4] {
+    let (f, r, mass) = (load3(f), load(radius), load(mass));
+    let t = scale(load3(m), _mm256_xor_pd(r, _mm256_set1_pd(-0.0)));
+    let one = _mm256_set1_pd(1.0);
+    // `inverse_mass_inertia`: 1/m and 1/(0.4·m·r·r).
+    let im = _mm256_div_pd(one, mass);
+    let inertia = _mm256_mul_pd(
+        _mm256_mul_pd(_mm256_mul_pd(_mm256_set1_pd(0.4), mass), r),
+        r,
+    );
+    let ii = _mm256_div_pd(one, inertia);
+    let (dt, half) = (_mm256_set1_pd(leap.dt), _mm256_set1_pd(0.5 * leap.dt));
+    let lambda = _mm256_set1_pd(leap.damping);
+    let v = load3(vel);
+    let v_now = add(v, scale(f, _mm256_mul_pd(half, im)));
+    let v = add(v, scale(cundall(f, v_now, lambda), _mm256_mul_pd(dt, im)));
+    let w = load3(angvel);
+    let w_now = add(w, scale(t, _mm256_mul_pd(half, ii)));
+    let w = add(w, scale(cundall(t, w_now, lambda), _mm256_mul_pd(dt, ii)));
+    let x = mul(add(load3(pos), scale(v, dt)), splat3(leap.scale));
+    store3(v, vel);
+    store3(w, angvel);
+    store3(x, pos);
+    let moved = sub(x, mul(load3(reference), splat3(leap.ref_scale)));
+    lanes(dot(moved, moved))
+}
