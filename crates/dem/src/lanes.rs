@@ -41,13 +41,15 @@ pub(crate) fn gather(v: &[f64], idx: [usize; 4]) -> __m256d {
 }
 
 /// Lanes `v[idx[0]]`, …, `v[idx[3]]` of a slice of 3-vectors: x and y of two spheres
-/// per register (two adjacent f64 each, one load), then unpacked.
+/// per register (one 16-byte load each), then unpacked; the z one by one.
 #[target_feature(enable = "avx2")]
 #[inline]
 pub(crate) fn gather3(v: &[DVec3], idx: [usize; 4]) -> V3 {
-    let [a, b, c, d] = [&v[idx[0]], &v[idx[1]], &v[idx[2]], &v[idx[3]]];
-    let ac = _mm256_setr_pd(a.x, a.y, c.x, c.y);
-    let bd = _mm256_setr_pd(b.x, b.y, d.x, d.y);
+    let [a, b, c, d] = idx.map(|i| &v[i]);
+    // SAFETY: a `repr(C)` DVec3 starts with x, y: the load reads 16 bytes inside it.
+    let xy = |p: &DVec3| unsafe { _mm_loadu_pd(std::ptr::from_ref(p).cast::<f64>()) };
+    let ac = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(xy(a)), xy(c));
+    let bd = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(xy(b)), xy(d));
     V3 {
         x: _mm256_unpacklo_pd(ac, bd),
         y: _mm256_unpackhi_pd(ac, bd),

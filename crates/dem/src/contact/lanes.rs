@@ -81,16 +81,23 @@ fn quad<S: PairStage>(
     acc: &mut LaneSums,
 ) {
     let s = &chunk.spheres;
-    for p in 0..4 {
-        if let Some(&j) = chunk.cj.get(k + p + super::AHEAD) {
+    if let Some(ahead) = chunk.cj.get(k + super::AHEAD..k + super::AHEAD + 4) {
+        for &j in ahead {
             s.prefetch(j as usize);
         }
     }
-    let pairs = [0, 1, 2, 3].map(|p| k + p);
-    let ii = pairs.map(|q| chunk.ci[q] as usize);
-    let jj = pairs.map(|q| chunk.cj[q] as usize);
+    let four = k..k + 4;
+    let (ci, cj, cs): (&[u32; 4], &[u32; 4], &[[i8; 3]; 4]) = (
+        chunk.ci[four.clone()].try_into().unwrap(),
+        chunk.cj[four.clone()].try_into().unwrap(),
+        chunk.cs[four].try_into().unwrap(),
+    );
+    let (ii, jj) = (ci.map(|i| i as usize), cj.map(|j| j as usize));
+    // All four arrays cut to one length: one bounds check per sphere index.
+    let n = s.pos.len();
+    let (pos, vel, angvel, radius) = (s.pos, &s.vel[..n], &s.angvel[..n], &s.radius[..n]);
     let image = |a: usize| {
-        let c = pairs.map(|q| chunk.cs[q][a] as f64);
+        let c = cs.map(|shift| shift[a] as f64);
         _mm256_mul_pd(
             _mm256_setr_pd(c[0], c[1], c[2], c[3]),
             _mm256_set1_pd(chunk.cell.size[a]),
@@ -101,8 +108,8 @@ fn quad<S: PairStage>(
         y: image(1),
         z: image(2),
     };
-    let l = sub(add(gather3(s.pos, jj), offset), gather3(s.pos, ii));
-    let (ri, rj) = (gather(s.radius, ii), gather(s.radius, jj));
+    let l = sub(add(gather3(pos, jj), offset), gather3(pos, ii));
+    let (ri, rj) = (gather(radius, ii), gather(radius, jj));
     let rsum = _mm256_add_pd(ri, rj);
     let d2 = dot(l, l);
     let reach = _mm256_mul_pd(rsum, _mm256_set1_pd(REACH));
@@ -139,13 +146,13 @@ fn quad<S: PairStage>(
         // projected into the tangent plane plus its increment, the Coulomb limit.
         let v = sub(
             add(
-                sub(gather3(s.vel, jj), gather3(s.vel, ii)),
+                sub(gather3(vel, jj), gather3(vel, ii)),
                 mul(splat3(chunk.cell.strain_rate), ln),
             ),
             cross(
                 add(
-                    scale(gather3(s.angvel, ii), ri),
-                    scale(gather3(s.angvel, jj), rj),
+                    scale(gather3(angvel, ii), ri),
+                    scale(gather3(angvel, jj), rj),
                 ),
                 n,
             ),
