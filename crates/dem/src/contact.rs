@@ -216,6 +216,11 @@ pub enum Geometry {
 pub(crate) trait PairStage {
     /// Whether pair `k` of the chunk must be evaluated even when surely apart.
     fn keeps(&self, k: usize) -> bool;
+    /// [`Self::keeps`] of pairs `k..k + 4`, pair `k + p` in bit p.
+    #[inline(always)]
+    fn keeps4(&self, k: usize) -> i32 {
+        (0..4).fold(0, |m, p| m | (i32::from(self.keeps(k + p)) << p))
+    }
     /// Pair `k` of the chunk, spheres `(i, j)`, unit normal `n`, centre distance `d`,
     /// after the contact law wrote its `load` (a pair passed over is not seen).
     fn pair(&mut self, k: usize, ij: (usize, usize), n: DVec3, d: f64, load: &mut PairLoad);
@@ -228,6 +233,11 @@ impl PairStage for Dry {
     #[inline(always)]
     fn keeps(&self, _: usize) -> bool {
         false
+    }
+
+    #[inline(always)]
+    fn keeps4(&self, _: usize) -> i32 {
+        0
     }
 
     #[inline(always)]

@@ -132,6 +132,16 @@ impl PairStage for ChunkStage<'_> {
         self.all || self.bridge[k]
     }
 
+    /// The four flags read as one slice (one bounds check).
+    #[inline(always)]
+    fn keeps4(&self, k: usize) -> i32 {
+        if self.all {
+            return 0xF;
+        }
+        let b: &[bool; 4] = self.bridge[k..k + 4].try_into().unwrap();
+        (0..4).fold(0, |m, p| m | (i32::from(b[p]) << p))
+    }
+
     /// Form, keep or break the bridge of pair k (a pair that neither touches nor is
     /// bridged, with formation at contact only, never comes here), keep its geometry,
     /// refresh its cache when its gap crossed an s node, and apply its force.

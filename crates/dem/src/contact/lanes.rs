@@ -114,7 +114,7 @@ fn quad<S: PairStage>(
     let d2 = dot(l, l);
     let reach = _mm256_mul_pd(rsum, _mm256_set1_pd(REACH));
     let far = _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(d2, _mm256_mul_pd(reach, reach)));
-    let kept = (0..4).fold(0, |m, p| m | (i32::from(stage.keeps(k + p)) << p));
+    let kept = stage.keeps4(k);
     let evaluated = (!far | kept) & 0xF;
     if evaluated == 0 {
         *shear = [DVec3::ZERO; 4];
