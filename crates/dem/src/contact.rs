@@ -531,7 +531,7 @@ mod tests {
                 let dry = run(true, chunk, &shear, &mut Dry);
                 (touching, listed) = (touching + dry.2[12], listed + ci.len() as u64);
                 assert_eq!(
-                    run(true, chunk, &shear, &mut Dry),
+                    dry,
                     run(false, chunk, &shear, &mut Dry),
                     "dry, case {case}, μ = {mu}"
                 );

@@ -79,12 +79,16 @@ fn advance(state: &mut State, cell: &mut Cell, input: &StepInput, in_lanes: bool
             let loads = Loads::new(input, range.clone());
             let mut top = [0.0f64; 2];
             let mut k = 0;
-            // Four spheres at a time in AVX2 lanes (the same bits), but where one of the
-            // four is fixed.
-            #[cfg(target_arch = "x86_64")]
-            while in_lanes && k + 4 <= n {
-                let next_fixed = fixed.first().map_or(usize::MAX, |&f| f as usize);
-                if next_fixed >= range.start + k + 4 {
+            while k < n {
+                // Four spheres at a time in AVX2 lanes (the same bits) where none of the
+                // four is fixed, one at a time otherwise.
+                #[cfg(target_arch = "x86_64")]
+                if in_lanes
+                    && k + 4 <= n
+                    && fixed
+                        .first()
+                        .is_none_or(|&f| f as usize >= range.start + k + 4)
+                {
                     let mut moment = [DVec3::ZERO; 4];
                     for (p, m) in moment.iter_mut().enumerate() {
                         (force[k + p], *m) = loads.resultant(k + p);
@@ -111,22 +115,6 @@ fn advance(state: &mut State, cell: &mut Cell, input: &StepInput, in_lanes: bool
                     k += 4;
                     continue;
                 }
-                for _ in 0..4 {
-                    let (f, m) = loads.resultant(k);
-                    force[k] = f;
-                    let d2 = leap.sphere(
-                        k,
-                        (f, m),
-                        (radius, mass),
-                        (&mut fixed, range.start),
-                        (pos, vel, angvel),
-                        reference,
-                    );
-                    top = largest_two(top, d2);
-                    k += 1;
-                }
-            }
-            while k < n {
                 let (f, m) = loads.resultant(k);
                 force[k] = f;
                 let d2 = leap.sphere(
