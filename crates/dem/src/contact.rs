@@ -236,11 +236,6 @@ impl PairStage for Dry {
     }
 
     #[inline(always)]
-    fn keeps4(&self, _: usize) -> i32 {
-        0
-    }
-
-    #[inline(always)]
     fn pair(&mut self, _: usize, _: (usize, usize), _: DVec3, _: f64, _: &mut PairLoad) {}
 }
 

@@ -56,6 +56,8 @@ fn advance(state: &mut State, cell: &mut Cell, input: &StepInput, in_lanes: bool
         scale,
         ref_scale: new_size / input.reference_size,
     };
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = in_lanes;
     let (radius, mass, fixed) = (&state.radius, &state.mass, &state.fixed);
     let maxima: Vec<[f64; 2]> = (
         state.pos.par_chunks_mut(CHUNK),
@@ -158,7 +160,6 @@ impl Leap {
     /// velocities, new position; returns its squared non-affine displacement since
     /// the last neighbour-list build. The chunk's next fixed spheres are `fixed`
     /// (consumed as passed; `first` is the chunk's first sphere).
-    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn sphere(
         &self,

@@ -42,7 +42,7 @@ fn store_loads(f: V3, m: V3, out: &mut [PairLoad; 4]) {
 /// four through [`quad`], the last few one at a time.
 ///
 /// # Safety
-/// The CPU must have AVX2 ([`available`]).
+/// The CPU must have AVX2 ([`crate::lanes::available`]).
 #[target_feature(enable = "avx2")]
 pub(super) unsafe fn chunk_forces<S: PairStage>(
     chunk: Chunk,
@@ -196,7 +196,7 @@ fn lane_mask(bits: i32) -> __m256d {
 
 /// Running [`PairSums`] of a chunk in lanes: the nine tensor entries column by column,
 /// then the three stiffness terms, and the count.
-pub(super) struct LaneSums {
+struct LaneSums {
     entries: [__m256d; 3],
     count: u64,
 }
@@ -216,7 +216,11 @@ impl LaneSums {
     #[target_feature(enable = "avx2")]
     #[inline]
     fn sums(&self) -> PairSums {
-        let [a, b, c] = self.entries.map(|e| lanes(e));
+        let [a, b, c] = [
+            lanes(self.entries[0]),
+            lanes(self.entries[1]),
+            lanes(self.entries[2]),
+        ];
         PairSums {
             tensor: glam::DMat3::from_cols_array(&[
                 a[0], a[1], a[2], a[3], b[0], b[1], b[2], b[3], c[0],
