@@ -71,72 +71,113 @@ fn advance(state: &mut State, cell: &mut Cell, input: &StepInput, in_lanes: bool
             let range = c * CHUNK..c * CHUNK + pos.len();
             // Equal-length chunk slices: indexing them by k needs no bounds checks.
             let n = pos.len();
-            let (vel, angvel) = (&mut vel[..n], &mut angvel[..n]);
-            let force = &mut force[..n];
-            let (radius, mass) = (&radius[range.clone()], &mass[range.clone()]);
-            let reference = &input.reference[range.clone()];
-            // The fixed spheres of this chunk, ascending.
-            let mut fixed = &fixed[fixed.partition_point(|&f| (f as usize) < range.start)
-                ..fixed.partition_point(|&f| (f as usize) < range.end)];
-            let loads = Loads::new(input, range.clone());
-            let mut top = [0.0f64; 2];
-            let mut k = 0;
-            while k < n {
-                // Four spheres at a time in AVX2 lanes (the same bits) where none of the
-                // four is fixed, one at a time otherwise.
-                #[cfg(target_arch = "x86_64")]
-                if in_lanes
-                    && k + 4 <= n
-                    && fixed
-                        .first()
-                        .is_none_or(|&f| f as usize >= range.start + k + 4)
-                {
-                    let mut moment = [DVec3::ZERO; 4];
-                    for (p, m) in moment.iter_mut().enumerate() {
-                        (force[k + p], *m) = loads.resultant(k + p);
-                    }
-                    let four = k..k + 4;
-                    // SAFETY: the CPU has AVX2 (`in_lanes`, as the caller promised).
-                    let d2 = unsafe {
-                        lanes::leap(
-                            &leap,
-                            (force[four.clone()].try_into().unwrap(), &moment),
-                            (
-                                radius[four.clone()].try_into().unwrap(),
-                                mass[four.clone()].try_into().unwrap(),
-                            ),
-                            (
-                                (&mut pos[four.clone()]).try_into().unwrap(),
-                                (&mut vel[four.clone()]).try_into().unwrap(),
-                                (&mut angvel[four.clone()]).try_into().unwrap(),
-                            ),
-                            reference[four].try_into().unwrap(),
-                        )
-                    };
-                    top = d2.into_iter().fold(top, largest_two);
-                    k += 4;
-                    continue;
-                }
-                let (f, m) = loads.resultant(k);
-                force[k] = f;
-                let d2 = leap.sphere(
-                    k,
-                    (f, m),
-                    (radius, mass),
-                    (&mut fixed, range.start),
-                    (pos, vel, angvel),
-                    reference,
-                );
-                top = largest_two(top, d2);
-                k += 1;
+            let chunk = Chunk {
+                first: range.start,
+                motion: (pos, &mut vel[..n], &mut angvel[..n]),
+                force: &mut force[..n],
+                radius: &radius[range.clone()],
+                mass: &mass[range.clone()],
+                reference: &input.reference[range.clone()],
+                // The fixed spheres of this chunk, ascending.
+                fixed: &fixed[fixed.partition_point(|&f| (f as usize) < range.start)
+                    ..fixed.partition_point(|&f| (f as usize) < range.end)],
+                loads: Loads::new(input, range),
+            };
+            #[cfg(target_arch = "x86_64")]
+            if in_lanes {
+                // SAFETY: the CPU has AVX2 (`in_lanes`, as the caller promised).
+                return unsafe { lanes::chunk(&leap, chunk) };
             }
-            top
+            chunk.advance(&leap, false)
         })
         .collect();
     cell.size = new_size;
     maxima
         .into_iter()
         .fold([0.0; 2], |t, [a, b]| largest_two(largest_two(t, a), b))
+}
+
+/// The spheres of one chunk: what a step advances (positions, velocities, angular
+/// velocities and resultant forces) and what it reads.
+struct Chunk<'a> {
+    /// Index of the chunk's first sphere.
+    first: usize,
+    motion: Motion<'a>,
+    force: &'a mut [DVec3],
+    radius: &'a [f64],
+    mass: &'a [f64],
+    reference: &'a [DVec3],
+    /// The chunk's fixed spheres (indices in the whole state), ascending.
+    fixed: &'a [u32],
+    loads: Loads<'a>,
+}
+
+impl Chunk<'_> {
+    /// Advance every sphere of the chunk; four at a time in AVX2 lanes (the same bits)
+    /// where `in_lanes` and none of the four is fixed, one at a time otherwise. Returns
+    /// the two largest squared non-affine displacements.
+    #[inline(always)]
+    fn advance(self, leap: &Leap, in_lanes: bool) -> [f64; 2] {
+        let Chunk {
+            first,
+            motion: (pos, vel, angvel),
+            force,
+            radius,
+            mass,
+            reference,
+            mut fixed,
+            loads,
+        } = self;
+        #[cfg(not(target_arch = "x86_64"))]
+        let _ = in_lanes;
+        let n = pos.len();
+        let mut top = [0.0f64; 2];
+        let mut k = 0;
+        while k < n {
+            #[cfg(target_arch = "x86_64")]
+            if in_lanes && k + 4 <= n && fixed.first().is_none_or(|&f| f as usize >= first + k + 4)
+            {
+                let mut moment = [DVec3::ZERO; 4];
+                for (p, m) in moment.iter_mut().enumerate() {
+                    (force[k + p], *m) = loads.resultant(k + p);
+                }
+                let four = k..k + 4;
+                // SAFETY: the CPU has AVX2 (`in_lanes`, as the caller promised).
+                let d2 = unsafe {
+                    lanes::leap(
+                        leap,
+                        (force[four.clone()].try_into().unwrap(), &moment),
+                        (
+                            radius[four.clone()].try_into().unwrap(),
+                            mass[four.clone()].try_into().unwrap(),
+                        ),
+                        (
+                            (&mut pos[four.clone()]).try_into().unwrap(),
+                            (&mut vel[four.clone()]).try_into().unwrap(),
+                            (&mut angvel[four.clone()]).try_into().unwrap(),
+                        ),
+                        reference[four].try_into().unwrap(),
+                    )
+                };
+                top = d2.into_iter().fold(top, largest_two);
+                k += 4;
+                continue;
+            }
+            let (f, m) = loads.resultant(k);
+            force[k] = f;
+            let d2 = leap.sphere(
+                k,
+                (f, m),
+                (radius, mass),
+                (&mut fixed, first),
+                (&mut *pos, &mut *vel, &mut *angvel),
+                reference,
+            );
+            top = largest_two(top, d2);
+            k += 1;
+        }
+        top
+    }
 }
 
 /// The constants of one leapfrog step.

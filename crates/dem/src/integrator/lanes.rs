@@ -6,7 +6,7 @@ use std::arch::x86_64::*;
 
 use glam::DVec3;
 
-use super::Leap;
+use super::{Chunk, Leap};
 use crate::lanes::{V3, add, dot, lanes, load3, mul, scale, splat3, store3, sub};
 
 /// Cundall's damped force of [`crate::damping::cundall`] in lanes: each component
@@ -78,4 +78,13 @@ pub(super) unsafe fn leap(
     store3(x, pos);
     let moved = sub(x, mul(load3(reference), splat3(leap.ref_scale)));
     lanes(dot(moved, moved))
+}
+
+/// [`Chunk::advance`] with AVX2 enabled, so that [`leap`] inlines into its loop.
+///
+/// # Safety
+/// The CPU must have AVX2 (`crate::lanes::available`).
+#[target_feature(enable = "avx2")]
+pub(super) unsafe fn chunk(leap: &Leap, chunk: Chunk) -> [f64; 2] {
+    chunk.advance(leap, true)
 }
