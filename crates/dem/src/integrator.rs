@@ -137,16 +137,14 @@ impl Chunk<'_> {
             #[cfg(target_arch = "x86_64")]
             if in_lanes && k + 4 <= n && fixed.first().is_none_or(|&f| f as usize >= first + k + 4)
             {
-                let mut moment = [DVec3::ZERO; 4];
-                for (p, m) in moment.iter_mut().enumerate() {
-                    (force[k + p], *m) = loads.resultant(k + p);
-                }
                 let four = k..k + 4;
                 // SAFETY: the CPU has AVX2 (`in_lanes`, as the caller promised).
                 let d2 = unsafe {
+                    let (f, m) = lanes::resultant(&loads, k);
+                    lanes::store3(f, (&mut force[four.clone()]).try_into().unwrap());
                     lanes::leap(
                         leap,
-                        (force[four.clone()].try_into().unwrap(), &moment),
+                        (f, m),
                         (
                             radius[four.clone()].try_into().unwrap(),
                             mass[four.clone()].try_into().unwrap(),
@@ -254,17 +252,28 @@ impl<'a> Loads<'a> {
     #[inline(always)]
     fn resultant(&self, k: usize) -> (DVec3, DVec3) {
         let (mut f, mut m) = (DVec3::ZERO, DVec3::ZERO);
-        let (as_j, as_i) = (self.as_j_start, self.as_i_start);
-        for &p in &self.as_j[as_j[k] as usize..as_j[k + 1] as usize] {
+        for &p in self.where_j(k) {
             let load = self.pair_load[p as usize];
             f += load.force;
             m += load.moment;
         }
-        for load in &self.pair_load[as_i[k] as usize..as_i[k + 1] as usize] {
+        for load in self.where_i(k) {
             f -= load.force;
             m += load.moment;
         }
         (f, m)
+    }
+
+    /// The pairs where sphere k of the chunk is j, ascending.
+    #[inline(always)]
+    fn where_j(&self, k: usize) -> &'a [u32] {
+        &self.as_j[self.as_j_start[k] as usize..self.as_j_start[k + 1] as usize]
+    }
+
+    /// The loads of the pairs where sphere k of the chunk is i, ascending.
+    #[inline(always)]
+    fn where_i(&self, k: usize) -> &'a [PairLoad] {
+        &self.pair_load[self.as_i_start[k] as usize..self.as_i_start[k + 1] as usize]
     }
 }
 

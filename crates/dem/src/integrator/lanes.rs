@@ -6,8 +6,10 @@ use std::arch::x86_64::*;
 
 use glam::DVec3;
 
-use super::{Chunk, Leap};
-use crate::lanes::{V3, add, dot, lanes, load3, mul, scale, splat3, store3, sub};
+use super::{Chunk, Leap, Loads};
+use crate::contact::PairLoad;
+pub(super) use crate::lanes::store3;
+use crate::lanes::{V3, add, dot, lanes, load3, mul, scale, splat3, sub, transpose};
 
 /// Cundall's damped force of [`crate::damping::cundall`] in lanes: each component
 /// F_k·(1 − λ·sign(F_k·v_k)).
@@ -49,13 +51,13 @@ fn load(v: &[f64; 4]) -> __m256d {
 #[target_feature(enable = "avx2")]
 pub(super) unsafe fn leap(
     leap: &Leap,
-    (f, m): (&[DVec3; 4], &[DVec3; 4]),
+    (f, m): (V3, V3),
     (radius, mass): (&[f64; 4], &[f64; 4]),
     (pos, vel, angvel): (&mut [DVec3; 4], &mut [DVec3; 4], &mut [DVec3; 4]),
     reference: &[DVec3; 4],
 ) -> [f64; 4] {
-    let (f, r, mass) = (load3(f), load(radius), load(mass));
-    let t = scale(load3(m), _mm256_xor_pd(r, _mm256_set1_pd(-0.0)));
+    let (r, mass) = (load(radius), load(mass));
+    let t = scale(m, _mm256_xor_pd(r, _mm256_set1_pd(-0.0)));
     let one = _mm256_set1_pd(1.0);
     // `inverse_mass_inertia`: 1/m and 1/(0.4·m·r·r).
     let im = _mm256_div_pd(one, mass);
@@ -87,4 +89,43 @@ pub(super) unsafe fn leap(
 #[target_feature(enable = "avx2")]
 pub(super) unsafe fn chunk(leap: &Leap, chunk: Chunk) -> [f64; 2] {
     chunk.advance(leap, true)
+}
+
+/// A pair load in two registers: (Fx, Fy, Fz, Mx) and (My, Mz).
+#[target_feature(enable = "avx2")]
+#[inline]
+fn split(load: &PairLoad) -> (__m256d, __m128d) {
+    let p = (load as *const PairLoad).cast::<f64>();
+    // SAFETY: a `repr(C)` PairLoad is 6 f64 in a row; the loads read f64 0..4 and 4..6.
+    unsafe { (_mm256_loadu_pd(p), _mm_loadu_pd(p.add(4))) }
+}
+
+/// [`Loads::resultant`] of spheres k..k + 4 of the chunk, in lanes: each sphere's sums
+/// in two registers (as [`split`]), pair after pair in the same order, so the same bits.
+/// A pair where the sphere is i adds its force with the sign flipped, which is what
+/// subtracting it computes.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(super) fn resultant(loads: &Loads, k: usize) -> (V3, V3) {
+    let flip = _mm256_setr_pd(-0.0, -0.0, -0.0, 0.0);
+    let mut head = [_mm256_setzero_pd(); 4];
+    let mut tail = [_mm_setzero_pd(); 4];
+    for (p, (head, tail)) in head.iter_mut().zip(&mut tail).enumerate() {
+        for &q in loads.where_j(k + p) {
+            let (a, b) = split(&loads.pair_load[q as usize]);
+            (*head, *tail) = (_mm256_add_pd(*head, a), _mm_add_pd(*tail, b));
+        }
+        for load in loads.where_i(k + p) {
+            let (a, b) = split(load);
+            *head = _mm256_add_pd(*head, _mm256_xor_pd(a, flip));
+            *tail = _mm_add_pd(*tail, b);
+        }
+    }
+    let [fx, fy, fz, mx] = transpose(head);
+    // (My, Mz) of spheres 0, 1 and of 2, 3 side by side; unpacking gives lanes 0, 2, 1, 3.
+    let low = _mm256_set_m128d(tail[1], tail[0]);
+    let high = _mm256_set_m128d(tail[3], tail[2]);
+    let my = _mm256_permute4x64_pd::<0b11_01_10_00>(_mm256_unpacklo_pd(low, high));
+    let mz = _mm256_permute4x64_pd::<0b11_01_10_00>(_mm256_unpackhi_pd(low, high));
+    (V3 { x: fx, y: fy, z: fz }, V3 { x: mx, y: my, z: mz })
 }
