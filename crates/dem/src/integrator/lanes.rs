@@ -127,5 +127,17 @@ pub(super) fn resultant(loads: &Loads, k: usize) -> (V3, V3) {
     let high = _mm256_set_m128d(tail[3], tail[2]);
     let my = _mm256_permute4x64_pd::<0b11_01_10_00>(_mm256_unpacklo_pd(low, high));
     let mz = _mm256_permute4x64_pd::<0b11_01_10_00>(_mm256_unpackhi_pd(low, high));
-    (V3 { x: fx, y: fy, z: fz }, V3 { x: mx, y: my, z: mz })
+    let f = V3 {
+        x: fx,
+        y: fy,
+        z: fz,
+    };
+    (
+        f,
+        V3 {
+            x: mx,
+            y: my,
+            z: mz,
+        },
+    )
 }
