@@ -92,6 +92,29 @@ pub(crate) fn store3(v: V3, out: &mut [DVec3; 4]) {
     }
 }
 
+/// The periodic image shifts of four pairs (x, y, z per pair) as lanes per axis, exact
+/// in f64: the 12 bytes read at once and sorted by axis in one shuffle.
+#[target_feature(enable = "avx2")]
+#[inline]
+pub(crate) fn shifts(cs: &[[i8; 3]; 4]) -> V3 {
+    let (lo, hi): ([i8; 8], [i8; 4]) = match cs.as_flattened().split_first_chunk() {
+        Some((lo, hi)) => (*lo, hi.try_into().unwrap()),
+        None => unreachable!("four shifts are 12 bytes"),
+    };
+    let bytes = _mm_set_epi64x(
+        i32::from_le_bytes(hi.map(|v| v as u8)).into(),
+        i64::from_le_bytes(lo.map(|v| v as u8)),
+    );
+    // x0 x1 x2 x3, y0 y1 y2 y3, z0 z1 z2 z3 (bytes 12..16 unused).
+    let order = _mm_setr_epi8(0, 3, 6, 9, 1, 4, 7, 10, 2, 5, 8, 11, -1, -1, -1, -1);
+    let axes = _mm_shuffle_epi8(bytes, order);
+    V3 {
+        x: _mm256_cvtepi32_pd(_mm_cvtepi8_epi32(axes)),
+        y: _mm256_cvtepi32_pd(_mm_cvtepi8_epi32(_mm_srli_si128::<4>(axes))),
+        z: _mm256_cvtepi32_pd(_mm_cvtepi8_epi32(_mm_srli_si128::<8>(axes))),
+    }
+}
+
 /// The 4 × 4 transpose: lane p of the result is the lanes p of `m`.
 #[target_feature(enable = "avx2")]
 #[inline]

@@ -9,7 +9,7 @@ use glam::DVec3;
 use super::{Chunk, PairLoad, PairStage, REACH, TOUCH_TOLERANCE, chunk_forces_from};
 use crate::lanes::{
     V3, add, cross, div, dot, gather, gather3, keep, lanes, load3, mul, scale, scatter3, select,
-    splat3, store3, sub, transpose,
+    shifts, splat3, store3, sub, transpose,
 };
 use crate::stress::PairSums;
 
@@ -96,18 +96,7 @@ fn quad<S: PairStage>(
     // All four arrays cut to one length: one bounds check per sphere index.
     let n = s.pos.len();
     let (pos, vel, angvel, radius) = (s.pos, &s.vel[..n], &s.angvel[..n], &s.radius[..n]);
-    let image = |a: usize| {
-        let c = cs.map(|shift| shift[a] as f64);
-        _mm256_mul_pd(
-            _mm256_setr_pd(c[0], c[1], c[2], c[3]),
-            _mm256_set1_pd(chunk.cell.size[a]),
-        )
-    };
-    let offset = V3 {
-        x: image(0),
-        y: image(1),
-        z: image(2),
-    };
+    let offset = mul(shifts(cs), splat3(chunk.cell.size));
     let l = sub(add(gather3(pos, jj), offset), gather3(pos, ii));
     let (ri, rj) = (gather(radius, ii), gather(radius, jj));
     let rsum = _mm256_add_pd(ri, rj);
