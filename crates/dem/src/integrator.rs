@@ -141,7 +141,7 @@ impl Chunk<'_> {
                 // SAFETY: the CPU has AVX2 (`in_lanes`, as the caller promised).
                 let d2 = unsafe {
                     let (f, m) = lanes::resultant(&loads, k);
-                    lanes::store3(f, (&mut force[four.clone()]).try_into().unwrap());
+                    crate::lanes::store3(f, (&mut force[four.clone()]).try_into().unwrap());
                     lanes::leap(
                         leap,
                         (f, m),

@@ -97,10 +97,8 @@ pub(crate) fn store3(v: V3, out: &mut [DVec3; 4]) {
 #[target_feature(enable = "avx2")]
 #[inline]
 pub(crate) fn shifts(cs: &[[i8; 3]; 4]) -> V3 {
-    let (lo, hi): ([i8; 8], [i8; 4]) = match cs.as_flattened().split_first_chunk() {
-        Some((lo, hi)) => (*lo, hi.try_into().unwrap()),
-        None => unreachable!("four shifts are 12 bytes"),
-    };
+    let (lo, hi) = cs.as_flattened().split_at(8);
+    let (lo, hi): ([i8; 8], [i8; 4]) = (lo.try_into().unwrap(), hi.try_into().unwrap());
     let bytes = _mm_set_epi64x(
         i32::from_le_bytes(hi.map(|v| v as u8)).into(),
         i64::from_le_bytes(lo.map(|v| v as u8)),

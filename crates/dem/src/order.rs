@@ -36,57 +36,12 @@ pub fn morton_order(pos: &[DVec3], size: DVec3, bin: f64) -> Vec<u32> {
         .enumerate()
         .map(|(k, &x)| {
             let c = (x * scale).floor().clamp(DVec3::ZERO, max);
-            let code = if hilbert_on() {
-                hilbert([c.x as u32, c.y as u32, c.z as u32])
-            } else {
-                spread(c.x as u64) | spread(c.y as u64) << 1 | spread(c.z as u64) << 2
-            };
+            let code = spread(c.x as u64) | spread(c.y as u64) << 1 | spread(c.z as u64) << 2;
             (code, k as u32)
         })
         .collect();
     keyed.par_sort_unstable();
     keyed.into_par_iter().map(|(_, k)| k).collect()
-}
-
-fn hilbert_on() -> bool {
-    std::env::var("HILBERT").is_ok()
-}
-
-/// Hilbert index of a 3-D cell (Skilling 2004, axes to transpose, then interleave).
-fn hilbert(mut x: [u32; 3]) -> u64 {
-    let m = 1u32 << (BITS - 1);
-    // Inverse undo excess work.
-    let mut q = m;
-    while q > 1 {
-        let p = q - 1;
-        for i in 0..3 {
-            if x[i] & q != 0 {
-                x[0] ^= p;
-            } else {
-                let t = (x[0] ^ x[i]) & p;
-                x[0] ^= t;
-                x[i] ^= t;
-            }
-        }
-        q >>= 1;
-    }
-    // Gray encode.
-    for i in 1..3 {
-        x[i] ^= x[i - 1];
-    }
-    let mut t = 0;
-    let mut q = m;
-    while q > 1 {
-        if x[2] & q != 0 {
-            t ^= q - 1;
-        }
-        q >>= 1;
-    }
-    for v in &mut x {
-        *v ^= t;
-    }
-    // Interleave: bit b of x[0] is the most significant of each triple.
-    spread(x[2] as u64) | spread(x[1] as u64) << 1 | spread(x[0] as u64) << 2
 }
 
 /// Reorder `v` by `perm` (new index → old index).

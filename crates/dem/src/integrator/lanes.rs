@@ -8,8 +8,7 @@ use glam::DVec3;
 
 use super::{Chunk, Leap, Loads};
 use crate::contact::PairLoad;
-pub(super) use crate::lanes::store3;
-use crate::lanes::{V3, add, dot, lanes, load3, mul, scale, splat3, sub, transpose};
+use crate::lanes::{V3, add, dot, lanes, load3, mul, scale, splat3, store3, sub, transpose};
 
 /// Cundall's damped force of [`crate::damping::cundall`] in lanes: each component
 /// F_k·(1 − λ·sign(F_k·v_k)).
@@ -44,12 +43,10 @@ fn load(v: &[f64; 4]) -> __m256d {
 /// moment sums `m`, radii and masses, positions, velocities and angular velocities
 /// (advanced in place), positions at the last neighbour-list build; returns the four
 /// squared non-affine displacements.
-///
-/// # Safety
-/// The CPU must have AVX2 (`crate::lanes::available`).
 #[allow(clippy::type_complexity)]
 #[target_feature(enable = "avx2")]
-pub(super) unsafe fn leap(
+#[inline]
+pub(super) fn leap(
     leap: &Leap,
     (f, m): (V3, V3),
     (radius, mass): (&[f64; 4], &[f64; 4]),
