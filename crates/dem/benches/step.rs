@@ -45,11 +45,7 @@ fn wet(sim: &mut Simulation) {
         form_within_rupture: true,
     }));
     sim.update_interactions();
-    let contacts_only = sim.capillary().map(|s| CapillarySettings {
-        form_within_rupture: false,
-        ..s.clone()
-    });
-    sim.set_capillary(contacts_only);
+    sim.set_suction(suction, false).unwrap();
 }
 
 fn bench(c: &mut Criterion) {

@@ -42,7 +42,10 @@ use crate::stress::{PairSums, SymmetricSums};
 use cache::{EMPTY, NO_TABLE, PairCache, PairTable, lerp, locate};
 use fusion::{BridgeGeom, FusionRule, FusionWorkspace, overlaps};
 
-/// Capillary parameters of a simulation.
+/// Capillary parameters of a simulation. Its `suction` is the one owner of the suction
+/// inside the engine: [`Simulation::set_suction`](crate::Simulation::set_suction)
+/// changes it between states, and [`CapillarySettings::scale`] turns it into a pair's
+/// dimensionless u* = Su·R2/γ, the only form the pair stage uses.
 #[derive(Debug, Clone)]
 pub struct CapillarySettings {
     /// Bridge table covering the packing's radius ratios and dimensionless suctions.
@@ -55,6 +58,15 @@ pub struct CapillarySettings {
     pub rule: FusionRule,
     /// Form bridges at every pair within its rupture gap (drying initialisation).
     pub form_within_rupture: bool,
+}
+
+impl CapillarySettings {
+    /// The dimensionless frame (r, R2, u*, 2πγR2) of the spheres with radii `ra`, `rb`
+    /// (m) at the current suction: where the suction meets a pair.
+    #[inline]
+    pub fn scale(&self, ra: f64, rb: f64) -> PairScale {
+        PairScale::new(ra, rb, self.suction, self.gamma)
+    }
 }
 
 /// Add an attractive bridge force `fp` (N) along the branch (unit normal `n`, centre
@@ -158,7 +170,7 @@ impl PairStage for ChunkStage<'_> {
             if !(was || settings.form_within_rupture || touching(ri, rj, d)) {
                 return;
             }
-            let sc = PairScale::new(ri, rj, settings.suction, settings.gamma);
+            let sc = settings.scale(ri, rj);
             let rupt_star = table.rupture_gap_star(sc.r, sc.u_star);
             let rupt = sc.length(rupt_star);
             *pc = PairCache {
@@ -340,7 +352,7 @@ impl Capillary {
         let mut d: f64 = 0.0;
         for a in 0..N {
             for b in a..N {
-                let sc = PairScale::new(radius(a), radius(b), s.suction, s.gamma);
+                let sc = s.scale(radius(a), radius(b));
                 d = d.max(sc.length(s.table.rupture_gap_star(sc.r, sc.u_star)));
             }
         }

@@ -94,6 +94,11 @@ pub enum SimError {
         /// Largest diameter.
         diameter: f64,
     },
+    /// A suction was set on a simulation without a capillary interaction.
+    #[error(
+        "the simulation is dry: switch the capillary interaction on (set_capillary) before setting a suction"
+    )]
+    Dry,
     /// A material constant is out of range.
     #[error("invalid material: {0}")]
     BadMaterial(String),

@@ -1,6 +1,6 @@
 //! Constitutive models of unsaturated soils and their fitting.
 //!
-//! - Suction stress characteristic curves (SSCC, [`sscc`]): the paper's hyperbola
+//! - Suction stress characteristic curves (SSCC, [`suction_stress`]): the paper's hyperbola
 //!   σ_s = Su/(a + b·Su) (Eq. 5), Lu, Godt & Wu (2010) and Khalili & Khabbaz (1998).
 //! - Bishop's χ theories ([`chi`]): χ = S_r^κ, κ = 1 ("Theory 1") and κ = 3 ("Theory 2").
 //! - Soil–water characteristic curves (SWCC, [`swcc`]): van Genuchten and Fredlund–Xing.
@@ -8,7 +8,7 @@
 //! - Weighted Levenberg–Marquardt fitting with bounds, standard errors, R² and RMSE
 //!   ([`mod@fit`]); the models by name, as `sscc fit` and Python's `sscc.fit` choose
 //!   them ([`named`]).
-//! - The paper's parameter sets, Tables 1–3 ([`soils`]).
+//! - The paper's parameter sets, Tables 1–3 ([`paper_sets`]).
 //!
 //! # Units
 //!
@@ -25,19 +25,19 @@
 pub mod chi;
 pub mod fit;
 pub mod named;
+pub mod paper_sets;
 pub mod prediction;
-pub mod soils;
-pub mod sscc;
 pub mod strength;
+pub mod suction_stress;
 pub mod swcc;
 
 pub use chi::BishopChi;
 pub use fit::{Bound, Curve, FitError, FitResult, fit};
 pub use named::{FitOptions, Fitted, ModelKind, fit_model};
+pub use paper_sets::{SOILS, SoilSet, find_soil};
 pub use prediction::{StrengthError, StrengthField, StrengthInputs, StrengthSetup};
-pub use soils::{SOILS, SoilSet, find_soil};
-pub use sscc::{Hyperbolic, KhaliliKhabbaz, Lu2010};
 pub use strength::MohrCoulomb;
+pub use suction_stress::{Hyperbolic, KhaliliKhabbaz, Lu2010};
 pub use swcc::{FredlundXing, VanGenuchten, VanGenuchtenResidual};
 
 /// A suction stress characteristic curve: suction stress as a function of suction.

@@ -2,9 +2,9 @@
 //! a built-in soil of the paper's tables and explicit values that override it, resolved
 //! and checked into the parameters of Eq. 7 and Eq. 8 ([`crate::strength`]).
 
-use crate::soils::{SOILS, find_soil};
-use crate::sscc::Hyperbolic;
+use crate::paper_sets::{SOILS, find_soil};
 use crate::strength::{MohrCoulomb, StrengthPoint};
+use crate::suction_stress::Hyperbolic;
 use std::fmt;
 
 /// An input of a strength prediction, named in each front end's own words in messages.

@@ -10,7 +10,7 @@
 //! use of Eq. 7, is available through [`MohrCoulomb::evaluate`]'s `tan_phi_b` argument.
 
 use crate::SuctionStressModel;
-use crate::sscc::Hyperbolic;
+use crate::suction_stress::Hyperbolic;
 use serde::{Deserialize, Serialize};
 
 /// Saturated effective strength parameters c' and φ'.

@@ -2,7 +2,7 @@
 
 use crate::SwccModel;
 use crate::fit::{Bound, Curve, free_parameters, log_grid, positive_range};
-use crate::sscc::{alpha_n_grid, van_genuchten_se};
+use crate::suction_stress::{alpha_n_grid, van_genuchten_se};
 use serde::{Deserialize, Serialize};
 
 /// Van Genuchten (1980): S_r = S_res + (1 − S_res)·[1 + (α·Su)^n]^(−m), m = 1 − 1/n.

@@ -131,7 +131,6 @@ pub struct Experiment {
     cfg: Config,
     sim: Simulation,
     path: SuctionPath,
-    capillary: CapillarySettings,
     control: Option<Control>,
     equilibrium: Equilibrium,
     /// Bridges form within rupture at state 0 (docs/physics.md §2.11).
@@ -172,7 +171,7 @@ impl Experiment {
             WaterReference::Value(value) => Some(SaturatedReference::given(water, value)),
             WaterReference::Rule(ReferenceRule::FirstState) => None,
             WaterReference::Rule(ReferenceRule::ZeroSuction) => {
-                let bridges = frozen_probe(&exp.sim, &exp.capillary, 0.0)?;
+                let bridges = frozen_probe(&exp.sim, 0.0)?;
                 let formation = cfg.bridge.formation_at(exp.path.states()[0].branch);
                 Some(SaturatedReference::from_state(
                     water,
@@ -191,7 +190,7 @@ impl Experiment {
     /// `reference`.
     fn assemble(
         cfg: &Config,
-        sim: Simulation,
+        mut sim: Simulation,
         path: SuctionPath,
         table: Arc<bridge::Table>,
         reference: Option<SaturatedReference>,
@@ -200,13 +199,17 @@ impl Experiment {
         let first = path.states()[0];
         let first_within_rupture =
             cfg.bridge.formation_at(first.branch) == Formation::WithinRupture;
-        let capillary = CapillarySettings {
-            table,
-            gamma: cfg.material.surface_tension.0,
-            suction: first.suction,
-            rule: cfg.bridge.fusion,
-            form_within_rupture: first_within_rupture,
-        };
+        // The simulation owns the suction from here on (a restored one already has it);
+        // each state sets its own with `Simulation::set_suction`.
+        if sim.capillary().is_none() {
+            sim.set_capillary(Some(CapillarySettings {
+                table,
+                gamma: cfg.material.surface_tension.0,
+                suction: first.suction,
+                rule: cfg.bridge.fusion,
+                form_within_rupture: first_within_rupture,
+            }));
+        }
         let control = match cfg.path.control {
             PathControl::NetStress => Some(Control::IsotropicStress(cfg.sample.net_stress.0)),
             PathControl::ConstantVolume => Some(Control::FixedCell),
@@ -216,7 +219,6 @@ impl Experiment {
             cfg: cfg.clone(),
             sim,
             path,
-            capillary,
             control,
             equilibrium: cfg.equilibrium.state(),
             first_within_rupture,
@@ -316,11 +318,8 @@ impl Experiment {
             return Ok(None);
         };
         let start = Instant::now();
-        self.sim.set_capillary(Some(CapillarySettings {
-            suction: ps.suction,
-            form_within_rupture: k == 0 && self.first_within_rupture,
-            ..self.capillary.clone()
-        }));
+        self.sim
+            .set_suction(ps.suction, k == 0 && self.first_within_rupture)?;
         let max_steps = self.cfg.equilibrium.max_steps as u64;
         obs.state_started(k, self.path.len(), ps, max_steps);
         let (steps, ending) = match &self.control {
@@ -389,18 +388,15 @@ impl Experiment {
     }
 }
 
-/// The bridges of the prepared packing `sim` at suction `suction` (Pa) with the
-/// formation rule of `settings`, on frozen geometry (one exact evaluation, no motion).
-pub fn frozen_probe(
-    sim: &Simulation,
-    settings: &CapillarySettings,
-    suction: f64,
-) -> Result<Vec<BridgeRecord>> {
+/// The bridges of the packing of `sim` at suction `suction` (Pa) with its capillary
+/// settings, on frozen geometry (one exact evaluation, no motion, `sim` untouched).
+pub fn frozen_probe(sim: &Simulation, suction: f64) -> Result<Vec<BridgeRecord>> {
     let mut probe = Simulation::new(sim.packing(), *sim.material(), *sim.params())?;
-    probe.set_capillary(Some(CapillarySettings {
+    probe.set_capillary(sim.capillary().cloned());
+    probe.set_suction(
         suction,
-        ..settings.clone()
-    }));
+        sim.capillary().is_some_and(|c| c.form_within_rupture),
+    )?;
     probe.update_interactions();
     Ok(probe.bridges())
 }

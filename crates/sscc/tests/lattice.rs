@@ -4,7 +4,7 @@
 
 use sscc::config::LatticeKind;
 use sscc::experiment::{Silent, StateMeasurement, execute};
-use sscc::lattice::LatticeStudy;
+use sscc::lattice_drying::LatticeStudy;
 use sscc::units::{Dimension, parse_list};
 
 /// One analytic row: (filling angle °, suction kPa, S_r, σ_s kPa).

@@ -6,7 +6,7 @@ use dem::capillary::fusion::FusionRule;
 use dem::capillary::wet_end::WetEnd;
 use sscc::config::LatticeKind;
 use sscc::experiment::{Silent, StateMeasurement, execute};
-use sscc::lattice::LatticeStudy;
+use sscc::lattice_drying::LatticeStudy;
 
 /// Suctions (kPa): three flooded (below 5.148 kPa), three pendular.
 const SUCTIONS_KPA: [f64; 6] = [1.0, 2.0, 4.0, 8.0, 20.0, 100.0];

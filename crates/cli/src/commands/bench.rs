@@ -132,13 +132,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let load_seconds = start.elapsed().as_secs_f64();
     if let Some(su) = &args.suction {
         let settings = pool.install(|| capillary(&args, su, &sim.radii()))?;
-        let contacts_only = CapillarySettings {
-            form_within_rupture: false,
-            ..settings.clone()
-        };
+        let suction = settings.suction;
         sim.set_capillary(Some(settings));
         pool.install(|| sim.update_interactions());
-        sim.set_capillary(Some(contacts_only));
+        sim.set_suction(suction, false)?;
     } else {
         pool.install(|| sim.update_interactions());
     }

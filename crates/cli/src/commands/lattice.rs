@@ -10,7 +10,7 @@ use dem::capillary::fusion::FusionRule;
 use sscc::config::LatticeKind;
 use sscc::experiment::execute;
 use sscc::input_error;
-use sscc::lattice::LatticeStudy;
+use sscc::lattice_drying::LatticeStudy;
 use sscc::units::{Dimension, parse_list, parse_quantity};
 use std::path::PathBuf;
 

@@ -6,7 +6,7 @@ use crate::console::{self, OutputFlags};
 use anyhow::{Context, Result};
 use serde_json::json;
 use sscc::plot::Figure;
-use sscc::soils::{FIG17_SOILS, FIG18_SOILS, dem_sscc_figure, fig14, strength_figure};
+use sscc::soil_figures::{FIG17_SOILS, FIG18_SOILS, dem_sscc_figure, fig14, strength_figure};
 use std::path::{Path, PathBuf};
 
 /// Arguments of `sscc plot-soils`.

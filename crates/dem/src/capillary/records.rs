@@ -1,6 +1,5 @@
 //! Records of the current bridges, for outputs (VTK, bridge lists, water).
 
-use bridge::PairScale;
 use glam::DVec3;
 use serde::Serialize;
 
@@ -57,7 +56,7 @@ impl Capillary {
                 let (i, j) = (pairs.i[p], pairs.j[p]);
                 let (ri, rj) = (state.radius[i as usize], state.radius[j as usize]);
                 let d = buf.dist[p];
-                let sc = PairScale::new(ri, rj, s.suction, s.gamma);
+                let sc = s.scale(ri, rj);
                 let volume = s
                     .table
                     .lookup(sc.r, sc.u_star, sc.length_star((d - ri - rj).max(0.0)))

@@ -205,6 +205,23 @@ impl Simulation {
         }
     }
 
+    /// Set the suction Su (Pa, ≥ 0) of the capillary interaction and whether its bridges
+    /// form within their rupture gap (a drying path's first state) or at contact only:
+    /// the per-state entry of the suction into the step, every other setting kept (as
+    /// [`Simulation::set_capillary`] with the current settings and this suction).
+    pub fn set_suction(&mut self, suction: f64, form_within_rupture: bool) -> Result<(), SimError> {
+        let Some(current) = self.capillary() else {
+            return Err(SimError::Dry);
+        };
+        let settings = CapillarySettings {
+            suction,
+            form_within_rupture,
+            ..current.clone()
+        };
+        self.set_capillary(Some(settings));
+        Ok(())
+    }
+
     /// The capillary settings, when the interaction is on.
     pub fn capillary(&self) -> Option<&CapillarySettings> {
         self.capillary.as_ref().map(Capillary::settings)

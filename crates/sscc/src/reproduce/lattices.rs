@@ -13,7 +13,7 @@ use super::samples::rise_ratio;
 use super::{Claim, Item, ItemReport, Kind, Verdict, relative, sig};
 use crate::config::LatticeKind;
 use crate::experiment::{StateMeasurement, execute};
-use crate::lattice::LatticeStudy;
+use crate::lattice_drying::LatticeStudy;
 use crate::plot::{Figure, Series, Style};
 
 /// Sphere radius of the paper's lattices (m): d = 0.02 mm.

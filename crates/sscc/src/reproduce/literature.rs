@@ -9,7 +9,9 @@ use models::{SuctionStressModel, find_soil};
 
 use super::{Claim, Item, ItemReport, Kind, Verdict, relative, sig};
 use crate::plot::Figure;
-use crate::soils::{FIG17_SOILS, FIG18_SOILS, fig14, strength_figure, strength_gain, table2_soils};
+use crate::soil_figures::{
+    FIG17_SOILS, FIG18_SOILS, fig14, strength_figure, strength_gain, table2_soils,
+};
 
 /// χ = σs/Su at which the hyperbola counts as departed from Terzaghi's χ = 1.
 const TERZAGHI_CHI: f64 = 0.9;

@@ -97,11 +97,8 @@ pub fn shear(
     spec: &ShearSpec,
     mut record: impl FnMut(&CurvePoint) -> Result<ControlFlow<()>>,
 ) -> Result<Option<Vec<CurvePoint>>> {
-    if let Some(settings) = sim.capillary().cloned() {
-        sim.set_capillary(Some(dem::capillary::CapillarySettings {
-            form_within_rupture: false,
-            ..settings
-        }));
+    if let Some(suction) = sim.capillary().map(|c| c.suction) {
+        sim.set_suction(suction, false)?;
     }
     let p0 = sim.stress().mean_contact();
     let rate = strain_rate(sim, spec.inertial_number, p0);

@@ -2,7 +2,7 @@
 //! SSCCs of Figs. 12–14 and the strength curves of Figs. 17–18, shared by
 //! `sscc plot-soils` and `sscc reproduce`.
 
-use models::soils::{SoilKind, SoilSet};
+use models::paper_sets::{SoilKind, SoilSet};
 use models::{SOILS, SuctionStressModel, find_soil};
 
 use crate::plot::{Figure, Series, Style};

@@ -1,8 +1,8 @@
 //! The paper's parameter sets: Table 1 (DEM samples), Table 2 (SSCCs of real soils) and
 //! Table 3 (strength of real soils), each with its source.
 
-use crate::sscc::Hyperbolic;
 use crate::strength::MohrCoulomb;
+use crate::suction_stress::Hyperbolic;
 use serde::Serialize;
 
 /// Where a parameter set comes from.
