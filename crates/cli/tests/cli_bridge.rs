@@ -1,24 +1,8 @@
 //! `sscc bridge` and `sscc capillary-files` through the built binary: JSON output against
 //! the reference values, SI units, and exit code 2 with one line for bad input.
 
-use std::process::{Command, Output};
-
-fn sscc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sscc"))
-        .args(args)
-        .output()
-        .expect("run sscc")
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let out = sscc(args);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
-}
+mod support;
+use support::{json_of, sscc};
 
 fn num(v: &serde_json::Value, key: &str) -> f64 {
     v[key]
@@ -29,7 +13,7 @@ fn num(v: &serde_json::Value, key: &str) -> f64 {
 #[test]
 fn json_at_contact_matches_the_reference() {
     // Reference row: r = 2, θ = 0, u* = 10, D* = 0: δ1 34.32°, δ2 17.73°, F* 0.5563, V* 0.010693.
-    let v = json(&[
+    let v = json_of(&[
         "bridge",
         "--radius-ratio",
         "2",
@@ -58,7 +42,7 @@ fn json_at_contact_matches_the_reference() {
 
 #[test]
 fn json_beyond_rupture_has_no_bridge() {
-    let v = json(&[
+    let v = json_of(&[
         "bridge",
         "--radius-ratio",
         "1",
@@ -78,7 +62,7 @@ fn json_beyond_rupture_has_no_bridge() {
 fn si_form_scales_by_the_larger_radius() {
     // R1 = 0.01 mm, R2 = 0.02 mm, Su = 3.64 kPa → u* = Su·R2/γ = 1; D = 0 → reference
     // r = 2, u* = 1: F* 0.4741, V* 0.08228.
-    let v = json(&[
+    let v = json_of(&[
         "bridge",
         "--radius1",
         "0.02mm",
@@ -103,7 +87,7 @@ fn si_form_scales_by_the_larger_radius() {
 
 #[test]
 fn toroidal_model_and_readable_table() {
-    let v = json(&[
+    let v = json_of(&[
         "bridge",
         "--model",
         "toroidal",
@@ -165,46 +149,18 @@ fn bad_input_exits_with_code_2() {
     );
     rejects(&[&base[..], &["--model", "circle"]].concat(), "--model");
     rejects(&base[..5], "--gap-star");
-    rejects(
-        &[
-            "bridge",
-            "--radius1",
-            "0.01mm",
-            "--radius2",
-            "0.01mm",
-            "--suction",
-            "10kPz",
-            "--gap",
-            "0",
-        ],
-        "--suction",
-    );
-    rejects(
-        &[
-            "bridge",
-            "--radius1",
-            "0.01mm",
-            "--radius2",
-            "0.01mm",
-            "--suction",
-            "-1kPa",
-            "--gap",
-            "0",
-        ],
-        "--suction",
-    );
-    rejects(
-        &[
-            "bridge",
-            "--radius1",
-            "0.01mm",
-            "--suction",
-            "1kPa",
-            "--gap",
-            "0",
-        ],
-        "--radius2",
-    );
+    // The SI form: a bad unit, a negative suction, a missing radius.
+    let si = |suction: &'static str, r2: bool| {
+        let mut a = vec!["bridge", "--radius1", "0.01mm"];
+        if r2 {
+            a.extend(["--radius2", "0.01mm"]);
+        }
+        a.extend(["--suction", suction, "--gap", "0"]);
+        a
+    };
+    rejects(&si("10kPz", true), "--suction");
+    rejects(&si("-1kPa", true), "--suction");
+    rejects(&si("1kPa", false), "--radius2");
     rejects(&["capillary-files"], "--out");
     rejects(
         &["capillary-files", "--out", "x", "--radius-ratios", "1,0.9"],

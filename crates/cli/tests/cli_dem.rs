@@ -1,23 +1,9 @@
 //! `sscc pack` and `sscc bench` end to end: outputs, and exit code 2 on bad input.
 
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn sscc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sscc"))
-        .args(args)
-        .output()
-        .expect("run sscc")
-}
-
-fn json(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object")
-}
+mod support;
+use support::{fails_with_2, json, sscc};
 
 fn pack(dir: &Path, extra: &[&str]) -> (std::path::PathBuf, serde_json::Value) {
     let file = dir.join("packing.txt");
@@ -106,13 +92,6 @@ fn pack_with_a_beta_psd_file() {
         );
         assert!((t - a).abs() < 0.15, "{p}");
     }
-}
-
-fn fails_with_2(args: &[&str], needle: &str) {
-    let out = sscc(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: {err}");
 }
 
 #[test]

@@ -2,23 +2,9 @@
 
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn sscc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sscc"))
-        .args(args)
-        .output()
-        .expect("run sscc")
-}
-
-fn json(out: &Output) -> Value {
-    assert!(
-        out.status.success(),
-        "sscc failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
-}
+mod support;
+use support::{json, sscc};
 
 /// A states.csv-like table (extra text and boolean columns included) of sample B's
 /// hyperbola a = 3.3, b = 0.022/kPa and a van Genuchten SWCC α = 0.1/kPa, n = 1.8, with a

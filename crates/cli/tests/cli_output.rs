@@ -3,30 +3,9 @@
 
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
 
-fn sscc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sscc"))
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-/// The JSON object a successful command printed on stdout (nothing else on stdout).
-fn json(args: &[&str]) -> Value {
-    let o = sscc(args);
-    assert!(
-        o.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
-        panic!(
-            "{args:?}: stdout is not one JSON object ({e}): {}",
-            String::from_utf8_lossy(&o.stdout)
-        )
-    })
-}
+mod support;
+use support::{column, json_of, lattice, sscc};
 
 /// A frozen simple-cubic lattice of 2³ cells of spheres of radius 0.01 mm at 2, 10 and
 /// 100 kPa: fast and deterministic.
@@ -40,21 +19,6 @@ fn lattice_config(dir: &Path, vtk: bool) -> String {
     )
     .unwrap();
     cfg.to_str().unwrap().to_string()
-}
-
-/// Column `name` of a CSV file, as numbers.
-fn column(csv: &Path, name: &str) -> Vec<f64> {
-    let text = std::fs::read_to_string(csv).unwrap();
-    let mut lines = text.lines();
-    let k = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .position(|h| h == name)
-        .unwrap_or_else(|| panic!("no column {name} in {}", csv.display()));
-    lines
-        .map(|l| l.split(',').nth(k).unwrap().parse().unwrap())
-        .collect()
 }
 
 fn numbers(v: &Value, key: &str) -> Vec<f64> {
@@ -82,7 +46,7 @@ fn run_json_reports_what_it_wrote_and_the_states_of_states_csv() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = lattice_config(dir.path(), false);
     let out = dir.path().join("out");
-    let v = json(&["run", &cfg, "--out", out.to_str().unwrap(), "--json"]);
+    let v = json_of(&["run", &cfg, "--out", out.to_str().unwrap(), "--json"]);
     assert_eq!(v["command"], "run");
     assert_eq!(v["name"], "test lattice");
     assert_eq!(v["states_done"], 3);
@@ -128,20 +92,13 @@ fn run_json_reports_what_it_wrote_and_the_states_of_states_csv() {
 fn quiet_prints_nothing_on_success_and_logs_everything() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("lattice");
-    let o = sscc(&[
-        "lattice",
-        "--packing",
-        "fcc",
-        "--radius",
-        "0.01mm",
-        "--suctions",
-        "1,10,100kPa",
-        "--cells",
-        "2",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let o = sscc(
+        &[
+            &lattice("fcc", "1,10,100kPa", &out)[..],
+            &["--cells", "2", "--quiet"],
+        ]
+        .concat(),
+    );
     assert!(o.status.success());
     assert!(
         o.stdout.is_empty(),
@@ -164,18 +121,7 @@ fn quiet_prints_nothing_on_success_and_logs_everything() {
         assert!(log.contains(needle), "{needle:?} not in log.txt:\n{log}");
     }
     // An error still reaches stderr (and the log of a folder that exists).
-    let o = sscc(&[
-        "lattice",
-        "--packing",
-        "fcc",
-        "--radius",
-        "0.01mm",
-        "--suctions",
-        "1,10",
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let o = sscc(&[&lattice("fcc", "1,10", &out)[..], &["--quiet"]].concat());
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--suctions"));
 }
@@ -184,24 +130,17 @@ fn quiet_prints_nothing_on_success_and_logs_everything() {
 fn lattice_chi_json_follows_from_the_states() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("sc");
-    let v = json(&[
-        "lattice",
-        "--packing",
-        "simple-cubic",
-        "--radius",
-        "0.01mm",
-        "--suctions",
-        "2,10,100kPa",
-        "--cells",
-        "2",
-        "--out",
-        out.to_str().unwrap(),
-        "--json",
-    ]);
+    let v = json_of(
+        &[
+            &lattice("simple-cubic", "2,10,100kPa", &out)[..],
+            &["--cells", "2", "--json"],
+        ]
+        .concat(),
+    );
     assert_eq!(v["command"], "lattice");
     assert_eq!(v["states_done"], 3);
     let states = out.join("states.csv");
-    let c = json(&["chi", states.to_str().unwrap(), "--json"]);
+    let c = json_of(&["chi", states.to_str().unwrap(), "--json"]);
     assert_eq!(c["command"], "chi");
     assert_eq!(c["files"][0], "chi.csv");
     let (su, ss, sr) = (
@@ -234,7 +173,7 @@ fn lattice_chi_json_follows_from_the_states() {
 fn capillary_files_and_plot_soils_json() {
     let dir = tempfile::tempdir().unwrap();
     let caps = dir.path().join("caps");
-    let v = json(&[
+    let v = json_of(&[
         "capillary-files",
         "--out",
         caps.to_str().unwrap(),
@@ -265,7 +204,7 @@ fn capillary_files_and_plot_soils_json() {
     }
 
     let figs = dir.path().join("figs");
-    let v = json(&[
+    let v = json_of(&[
         "plot-soils",
         "--out",
         figs.to_str().unwrap(),
@@ -300,7 +239,7 @@ fn paraview_series_are_timed_by_state_and_show_the_cell() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = lattice_config(dir.path(), true);
     let out = dir.path().join("out");
-    json(&["run", &cfg, "--out", out.to_str().unwrap(), "--json"]);
+    json_of(&["run", &cfg, "--out", out.to_str().unwrap(), "--json"]);
     for series in ["particles.pvd", "bridges.pvd", "cell.pvd"] {
         let steps = pvd(&out.join(series));
         assert_eq!(
@@ -316,16 +255,10 @@ fn paraview_series_are_timed_by_state_and_show_the_cell() {
     let cell = std::fs::read_to_string(out.join(&pvd(&out.join("cell.pvd"))[1].1)).unwrap();
     assert!(cell.contains("NumberOfPoints=\"8\""), "{cell}");
     assert!(cell.contains("NumberOfLines=\"12\""), "{cell}");
-    let points: Vec<f64> = cell
-        .split("Name=\"Points\"")
-        .nth(1)
-        .unwrap()
-        .split('>')
-        .nth(1)
-        .unwrap()
-        .split('<')
-        .next()
-        .unwrap()
+    // The text of the Points array: after the tag's '>', up to the next '<'.
+    let array = cell.split("Name=\"Points\"").nth(1).unwrap();
+    let (from, to) = (array.find('>').unwrap() + 1, array.find('<').unwrap());
+    let points: Vec<f64> = array[from..to]
         .split_whitespace()
         .map(|t| t.parse().unwrap())
         .collect();
@@ -384,7 +317,7 @@ fn library_warnings_follow_quiet_and_json_into_the_log() {
     let log = std::fs::read_to_string(out.join("log.txt")).unwrap();
     assert!(log.contains("warning: sample.packing = "), "{log}");
     assert!(log.contains(warning), "{log}");
-    let v = json(&["run", cfg, "--out", out.to_str().unwrap(), "--json"]);
+    let v = json_of(&["run", cfg, "--out", out.to_str().unwrap(), "--json"]);
     let warnings: Vec<&str> = v["warnings"]
         .as_array()
         .unwrap()

@@ -4,15 +4,10 @@
 //! and every default.
 
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
 
-fn sscc(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_sscc"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .unwrap()
-}
+mod support;
+use support::sscc_in;
 
 fn text(o: &Output) -> (String, String) {
     (
@@ -46,7 +41,7 @@ fn a_relative_packing_is_read_beside_its_config_and_the_run_repeats() {
     let dir = tempfile::tempdir().unwrap();
     frozen_setup(dir.path());
     // Run from the parent folder: "pk.txt" is soil/pk.txt, not ./pk.txt.
-    let o = sscc(&["run", "soil/frozen.toml", "--out", "out"], dir.path());
+    let o = sscc_in(&["run", "soil/frozen.toml", "--out", "out"], dir.path());
     let (_, err) = text(&o);
     assert!(o.status.success(), "{err}");
     // The duplicate suction is dropped with a warning naming it.
@@ -57,12 +52,12 @@ fn a_relative_packing_is_read_beside_its_config_and_the_run_repeats() {
     let states = std::fs::read_to_string(dir.path().join("out/states.csv")).unwrap();
     assert_eq!(states.lines().count(), 3, "header and 2 states");
     // The run's resolved configuration runs again from anywhere.
-    let o = sscc(
+    let o = sscc_in(
         &["run", "out/config.toml", "--out", "again"],
         &dir.path().join("soil"),
     );
     assert!(!o.status.success(), "out/config.toml is not in soil/");
-    let o = sscc(
+    let o = sscc_in(
         &["run", "../out/config.toml", "--out", "again"],
         &dir.path().join("soil"),
     );
@@ -84,7 +79,7 @@ fn a_users_files_in_the_output_folder_are_left_alone() {
     let mine = dir.path().join("mine");
     std::fs::create_dir_all(&mine).unwrap();
     std::fs::write(mine.join("states.csv"), "my data\n").unwrap();
-    let o = sscc(&["run", "soil/frozen.toml", "--out", "mine"], dir.path());
+    let o = sscc_in(&["run", "soil/frozen.toml", "--out", "mine"], dir.path());
     let (_, err) = text(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(
@@ -95,19 +90,19 @@ fn a_users_files_in_the_output_folder_are_left_alone() {
         std::fs::read_to_string(mine.join("states.csv")).unwrap(),
         "my data\n"
     );
-    let o = sscc(
+    let o = sscc_in(
         &["validate", "soil/frozen.toml", "--out", "mine"],
         dir.path(),
     );
     assert_eq!(o.status.code(), Some(2), "validate makes the same check");
     // A user's chi.csv in an earlier run's folder stays, with a warning.
     assert!(
-        sscc(&["run", "soil/frozen.toml", "--out", "out"], dir.path())
+        sscc_in(&["run", "soil/frozen.toml", "--out", "out"], dir.path())
             .status
             .success()
     );
     std::fs::write(dir.path().join("out/chi.csv"), "my chi\n").unwrap();
-    let o = sscc(&["run", "soil/frozen.toml", "--out", "out"], dir.path());
+    let o = sscc_in(&["run", "soil/frozen.toml", "--out", "out"], dir.path());
     let (_, err) = text(&o);
     assert!(o.status.success(), "{err}");
     assert!(
@@ -129,14 +124,14 @@ fn a_run_resumes_with_another_thread_count() {
         .replace("vtk = false", "vtk = false\ncheckpoint = true");
     std::fs::write(&cfg, text_cfg).unwrap();
     assert!(
-        sscc(
+        sscc_in(
             &["run", "soil/frozen.toml", "--out", "out", "--threads", "1"],
             dir.path()
         )
         .status
         .success()
     );
-    let o = sscc(
+    let o = sscc_in(
         &[
             "run",
             "soil/frozen.toml",
@@ -161,7 +156,7 @@ fn validate_shows_round_values_every_default_and_the_warnings() {
         "[sample]\nparticles = 50\npsd = { kind = \"uniform\", d_min = \"0.045 mm\", d_max = \"0.055 mm\" }\nnet_stress = \"1 MPa\"\n[material]\nfriction = \"30 deg\"\n[path]\nsuctions = [\"1 kPa\", \"1 kPa\"]\n[output]\nthreads = 1000\n",
     )
     .unwrap();
-    let o = sscc(&["validate", "c.toml"], dir.path());
+    let o = sscc_in(&["validate", "c.toml"], dir.path());
     let (out, err) = text(&o);
     assert!(o.status.success(), "{err}");
     for line in [
@@ -190,10 +185,10 @@ fn a_triaxial_matrix_of_dry_tests_needs_no_path() {
         "[sample]\nparticles = 200\npsd = { kind = \"uniform\", d_min = \"0.045 mm\", d_max = \"0.055 mm\" }\n[triaxial]\nconfining = [\"50 kPa\"]\nsuctions = [\"0 kPa\"]\n",
     )
     .unwrap();
-    let o = sscc(&["validate", "dry.toml"], dir.path());
+    let o = sscc_in(&["validate", "dry.toml"], dir.path());
     assert!(o.status.success(), "{}", text(&o).1);
     // `sscc run` needs a path, and says so before any work.
-    let o = sscc(&["run", "dry.toml", "--out", "out"], dir.path());
+    let o = sscc_in(&["run", "dry.toml", "--out", "out"], dir.path());
     let (_, err) = text(&o);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert!(

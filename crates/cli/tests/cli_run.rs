@@ -4,6 +4,9 @@
 
 use std::process::Command;
 
+mod support;
+use support::{fails_with_2, lattice};
+
 #[test]
 fn a_missing_config_file_exits_2() {
     let o = Command::new(env!("CARGO_BIN_EXE_sscc"))
@@ -22,26 +25,10 @@ fn lattice_rejects_bad_flags_with_exit_2() {
         ("--suctions", "1,2,parsec", "--suctions"),
         ("--radius", "-1mm", "radius"),
     ] {
-        let mut args = vec![
-            "lattice",
-            "--packing",
-            "simple-cubic",
-            "--radius",
-            "0.01mm",
-            "--suctions",
-            "1,10kPa",
-            "--out",
-            dir.path().to_str().unwrap(),
-        ];
+        let mut args = lattice("simple-cubic", "1,10kPa", dir.path());
         let k = args.iter().position(|a| *a == flag).unwrap();
         args[k + 1] = value;
-        let o = Command::new(env!("CARGO_BIN_EXE_sscc"))
-            .args(&args)
-            .output()
-            .unwrap();
-        let err = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(2), "{flag} {value}: {err}");
-        assert!(err.contains(needle), "{flag} {value}: {err}");
+        fails_with_2(&args, needle);
     }
 }
 

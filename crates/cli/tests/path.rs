@@ -137,14 +137,7 @@ fn an_interrupted_run_keeps_its_finished_states() {
         std::thread::sleep(Duration::from_millis(50));
     };
     // Ctrl-C: the run finishes writing, says how far it got and exits with 130.
-    let sigint = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(sigint.success());
-    let done = child.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&done.stderr);
-    assert_eq!(done.status.code(), Some(130), "{stderr}");
+    let stderr = interrupt(child);
     assert!(stderr.contains("interrupted after state "), "{stderr}");
     assert!(rows >= 3, "no states after 300 s");
     // Every finished state is a complete row, and the summary is valid JSON that counts them.
@@ -164,6 +157,19 @@ fn an_interrupted_run_keeps_its_finished_states() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert!(summary["states_done"].as_u64().unwrap() >= records.len() as u64 - 1);
     assert!(out.join("config.toml").exists());
+}
+
+/// Ctrl-C to the running `child`: it must exit with 130; its stderr.
+fn interrupt(child: std::process::Child) -> String {
+    let sigint = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(sigint.success());
+    let done = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&done.stderr).into_owned();
+    assert_eq!(done.status.code(), Some(130), "{stderr}");
+    stderr
 }
 
 /// `states.csv` of `dir` without its `wall_seconds` column (a clock reading).
@@ -221,14 +227,7 @@ fn ctrl_c_then_resume_gives_the_uninterrupted_states() {
         );
         std::thread::sleep(Duration::from_millis(20));
     }
-    let sigint = Command::new("kill")
-        .args(["-INT", &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(sigint.success());
-    let done = child.wait_with_output().unwrap();
-    let stderr = String::from_utf8_lossy(&done.stderr);
-    assert_eq!(done.status.code(), Some(130), "{stderr}");
+    interrupt(child);
     assert_ne!(results(&parts), results(&whole), "nothing left to resume");
 
     let parts = parts.to_str().unwrap();

@@ -244,6 +244,16 @@ fn resolved_toml(cfg: &Config, info: &RunInfo) -> Result<String> {
 }
 
 /// The record of a run of `cfg` from `source`, with the worker threads set up.
+/// What [`execute`] and [`resume`] start with: the clock, the configuration's warnings
+/// shown to `obs`, and the run's record.
+fn open(cfg: &Config, source: &str, obs: &mut dyn Observer) -> (Instant, RunInfo) {
+    let start = Instant::now();
+    for w in cfg.warnings() {
+        obs.warning(&w);
+    }
+    (start, run_info(cfg, source))
+}
+
 fn run_info(cfg: &Config, source: &str) -> RunInfo {
     RunInfo {
         version: env!("CARGO_PKG_VERSION"),
@@ -264,12 +274,8 @@ pub fn execute(
     source: &str,
     obs: &mut dyn Observer,
 ) -> Result<RunOutcome> {
-    let start = Instant::now();
     check_out_folder("--out", out)?;
-    for w in cfg.warnings() {
-        obs.warning(&w);
-    }
-    let info = run_info(cfg, source);
+    let (start, info) = open(cfg, source, obs);
     let resolved = resolved_toml(cfg, &info)?;
     let exp = Experiment::prepare(cfg, obs)?;
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
@@ -299,11 +305,7 @@ pub fn resume(
     source: &str,
     obs: &mut dyn Observer,
 ) -> Result<RunOutcome> {
-    let start = Instant::now();
-    for w in cfg.warnings() {
-        obs.warning(&w);
-    }
-    let info = run_info(cfg, source);
+    let (start, info) = open(cfg, source, obs);
     let resumed = checkpoint::read(out, cfg, &comparable_toml(cfg)?, obs)?;
     drive(
         cfg,
