@@ -28,6 +28,7 @@ mod measure;
 mod path;
 pub mod run;
 pub mod sample;
+pub mod states;
 
 use std::ops::ControlFlow;
 use std::sync::Arc;

@@ -1,6 +1,6 @@
-//! Run outputs: states table, summary, plots and ParaView snapshots.
+//! Output files that know nothing of the experiments: the output folder and JSON, the
+//! grading of a sample, ParaView snapshots.
 
 pub mod folder;
 pub mod grading;
-pub mod states;
 pub mod vtk;

@@ -1,6 +1,7 @@
 //! The vocabulary of a suction path that the configuration and the experiment share:
-//! the branch a state lies on, the direction of a path, how the sample is held, and where
-//! bridges form at its start (docs/physics.md §2.11, §7.2). It imports nothing of the
+//! the branch a state lies on, the direction of a path, how the sample is held, where
+//! bridges form at its start (docs/physics.md §2.11, §7.2), and the loose placement's
+//! solid fraction. It imports nothing of the
 //! crate, so both [`crate::config`] and [`crate::experiment`] stand above it.
 
 use serde::{Deserialize, Serialize};
@@ -64,3 +65,7 @@ pub enum PathControl {
     /// No dynamics: bridges evaluated on the fixed packing (fast SWCC/SSCC).
     Frozen,
 }
+
+/// Solid fraction of the random loose placement before compression in `sscc run`: what
+/// the sample recipe uses and the checks of a configuration assume.
+pub const LOOSE_FRACTION: f64 = 0.25;

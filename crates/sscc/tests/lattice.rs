@@ -205,7 +205,7 @@ fn a_state_that_is_not_a_number_is_named() {
 #[test]
 fn the_sscc_plot_shows_the_fit_the_marked_states_and_the_sample() {
     use sscc::experiment::Ending;
-    use sscc::output::states::StatesWriter;
+    use sscc::experiment::states::StatesWriter;
     let mut rows = lattice(LatticeKind::SimpleCubic, "2, 10, 100 kPa", "toroidal");
     rows[1].equilibrium = Ending::StepCap;
     rows[2].equilibrium = Ending::Stationary;

@@ -6,8 +6,8 @@ use dem::psd::Psd;
 use super::{
     Config, LatticeKind, MAX_SUCTION_STAR, PathControl, PsdCfg, WaterCfg, WaterReference, physical,
 };
-use crate::experiment::sample::LOOSE_FRACTION;
 use crate::limits::{self, MAX_STATES, MAX_THREADS};
+use crate::protocol::LOOSE_FRACTION;
 
 impl Config {
     /// Check values a parser cannot: ranges, exclusive choices, the tables' domain.

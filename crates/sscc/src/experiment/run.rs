@@ -2,10 +2,11 @@
 //! (`states.csv`, `summary.json`, plots, ParaView snapshots), so an interrupted run
 //! keeps every finished state.
 
+use super::states::StatesWriter;
 use super::{Branch, Experiment, Observer, SaturatedReference, StateMeasurement, checkpoint};
 use crate::config::{Config, Formation};
+use crate::output::folder::write_json;
 use crate::output::grading::{Grading, GradingRecord};
-use crate::output::states::{StatesWriter, write_json};
 use crate::output::vtk::{
     BridgeSegment, PvdSeries, StateStamp, write_bridges, write_cell, write_particles,
 };

@@ -12,9 +12,7 @@ use super::{Interrupted, Observer};
 use crate::config::{Config, LatticeKind, PathControl};
 use crate::input_error;
 use crate::limits::MIN_COMPRESSED_SPHERES;
-
-/// Solid fraction of the random loose placement before compression in `sscc run`.
-pub const LOOSE_FRACTION: f64 = 0.25;
+use crate::protocol::LOOSE_FRACTION;
 
 /// The numerical parameters of every prepared sample: density scaling on (equilibrium
 /// states do not depend on mass, docs/physics.md §5.7).

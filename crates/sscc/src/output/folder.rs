@@ -1,5 +1,5 @@
-//! Output places checked before any work: a folder (or a file's folder) that exists
-//! or can be created, and can be written.
+//! Output places checked before any work (a folder, or a file's folder, that exists or
+//! can be created, and can be written), and JSON files written into them.
 
 use std::path::Path;
 
@@ -94,4 +94,11 @@ mod tests {
         });
         assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 0);
     }
+}
+
+/// Write `value` as pretty JSON to `path` (replacing it).
+pub fn write_json(path: &Path, value: &impl serde::Serialize) -> anyhow::Result<()> {
+    use anyhow::Context;
+    let text = serde_json::to_string_pretty(value)?;
+    std::fs::write(path, text + "\n").with_context(|| format!("writing {}", path.display()))
 }

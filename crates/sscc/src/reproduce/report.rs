@@ -7,7 +7,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 
 use super::{Claim, ItemReport, Kind, Verdict};
-use crate::output::states::write_json;
+use crate::output::folder::write_json;
 
 /// Standard base64 (RFC 4648, with padding) of `bytes`.
 fn base64(bytes: &[u8]) -> String {

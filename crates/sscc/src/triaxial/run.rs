@@ -19,11 +19,12 @@ use super::shear::{CurvePoint, ShearSpec, planned_steps, shear};
 use super::strength::{SampleSscc, StrengthSummary, TestStrength, summarise};
 use crate::config::{Config, Direction, PathControl};
 use crate::experiment::jobs::{self, Job, Reporter};
+use crate::experiment::states::StatesWriter;
 use crate::experiment::{
     Experiment, Interrupted, Observer, SaturatedReference, Weighting, fit_hyperbolic,
 };
 use crate::input_error;
-use crate::output::states::{StatesWriter, write_json};
+use crate::output::folder::write_json;
 use crate::units::serde_units::Pressure;
 
 /// One test of a matrix: its confining net stress σ3 − u_a and its suction (Pa).

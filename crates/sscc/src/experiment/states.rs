@@ -1,11 +1,10 @@
 //! `states.csv`, `summary.json` and the run plots, written as each state finishes so an
 //! interrupted run keeps every finished state.
 
-use crate::experiment::{Branch, Ending, StateMeasurement, Weighting, fit_hyperbolic};
+use super::{Branch, Ending, StateMeasurement, Weighting, fit_hyperbolic};
 use crate::plot::{Figure, Marker, Series, Style};
 use anyhow::{Context, Result};
 use plotters::chart::SeriesLabelPosition;
-use serde::Serialize;
 use std::fs::File;
 use std::path::{Path, PathBuf};
 
@@ -208,10 +207,4 @@ impl StatesWriter {
         }
         micro.save(&self.dir.join("micro"))
     }
-}
-
-/// Write `value` as pretty JSON to `path` (replacing it).
-pub fn write_json(path: &Path, value: &impl Serialize) -> Result<()> {
-    let text = serde_json::to_string_pretty(value)?;
-    std::fs::write(path, text + "\n").with_context(|| format!("writing {}", path.display()))
 }
