@@ -76,6 +76,23 @@ impl dem::dist::Comm for World {
     }
 }
 
+/// The tag of the messages the ranks post to the first while their jobs run.
+const MAIL: i32 = 7;
+
+impl sscc::experiment::jobs::Mail for World {
+    fn post(&self, bytes: &[u8]) {
+        Self::comm().process_at_rank(0).send_with_tag(bytes, MAIL);
+    }
+
+    fn take(&self) -> Option<(usize, Vec<u8>)> {
+        let (bytes, status) = Self::comm()
+            .any_process()
+            .immediate_matched_probe_with_tag(MAIL)?
+            .matched_receive_vec::<u8>();
+        Some((status.source_rank() as usize, bytes))
+    }
+}
+
 /// This process's place among the ranks, kept until the command ends.
 pub struct Ranks {
     universe: Option<Universe>,
@@ -150,14 +167,17 @@ pub fn start(cli: &mut Cli) -> Ranks {
     let comm: Arc<dyn dem::dist::Comm> = Arc::new(World);
     dem::dist::share_samples(Some(comm.clone()));
     if rank == 0 {
-        sscc::experiment::jobs::spread_over(Some(comm), None);
+        sscc::experiment::jobs::spread_over(Some((comm, Arc::new(World))), None);
         return ranks;
     }
     console::silence(rank);
     let scratch = std::env::temp_dir().join(format!("sscc-rank-{rank}-{}", std::process::id()));
     let out = relocate(&mut cli.command, &scratch);
     if let Some(first) = out {
-        sscc::experiment::jobs::spread_over(Some(comm), Some((scratch.clone(), first)));
+        sscc::experiment::jobs::spread_over(
+            Some((comm, Arc::new(World))),
+            Some((scratch.clone(), first)),
+        );
     }
     ranks.scratch = Some(scratch);
     ranks

@@ -20,8 +20,9 @@
 //! to the rank with the least expected work so far; each rank runs its own as above,
 //! alone (a sample shared over the ranks, `dem::dist`, is unshared meanwhile), and
 //! the ranks then exchange their jobs' messages and results: every rank handles every
-//! message (its own as they come, the others' after the batch, in job order) and
-//! returns every result, as one process would.
+//! message and returns every result, as one process would. The first rank (the one
+//! that prints) handles the other ranks' messages as they come ([`Mail`]: its progress
+//! bars move with every job); the other ranks handle them after the batch, in job order.
 
 use std::collections::VecDeque;
 use std::ops::ControlFlow;
@@ -66,9 +67,25 @@ impl<'a, T, M> Job<'a, T, M> {
     }
 }
 
+/// Messages from the other ranks to the first, while the jobs run: posted without
+/// waiting for an answer, taken without waiting for one to come.
+pub trait Mail: Send + Sync {
+    /// Send `bytes` to the first rank.
+    fn post(&self, bytes: &[u8]);
+    /// On the first rank: a message posted to it (the sender's rank and the bytes), if
+    /// one has arrived. Messages of one sender arrive in the order they were posted.
+    fn take(&self) -> Option<(usize, Vec<u8>)>;
+}
+
+/// What a rank posts to the first while its jobs run: a message of job `.0`, or (with
+/// `None`) that its jobs of this batch are done.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct Live(usize, Option<Vec<u8>>);
+
 /// Ranks that share the jobs of every batch, and where each rank writes.
 struct Ranks {
     comm: Arc<dyn Comm>,
+    mail: Arc<dyn Mail>,
     /// On a rank but the first: its own output folder and the first rank's, which
     /// the folders of its finished jobs are moved into.
     moves: Option<(PathBuf, PathBuf)>,
@@ -76,12 +93,16 @@ struct Ranks {
 
 static RANKS: RwLock<Option<Ranks>> = RwLock::new(None);
 
-/// Spread the jobs of every batch over the ranks of `comm` from now on (`None`: run
-/// them all here). On every rank but the first, `moves` is (its output folder, the
-/// first rank's): a job's folder under the former is moved to the same place under the
-/// latter when the job is done.
-pub fn spread_over(comm: Option<Arc<dyn Comm>>, moves: Option<(PathBuf, PathBuf)>) {
-    *RANKS.write().unwrap_or_else(|p| p.into_inner()) = comm.map(|comm| Ranks { comm, moves });
+/// Spread the jobs of every batch over the ranks of `comm` from now on, their messages
+/// reaching the first rank by `mail` (`None`: run them all here). On every rank but the
+/// first, `moves` is (its output folder, the first rank's): a job's folder under the
+/// former is moved to the same place under the latter when the job is done.
+pub fn spread_over(
+    ranks: Option<(Arc<dyn Comm>, Arc<dyn Mail>)>,
+    moves: Option<(PathBuf, PathBuf)>,
+) {
+    *RANKS.write().unwrap_or_else(|p| p.into_inner()) =
+        ranks.map(|(comm, mail)| Ranks { comm, mail, moves });
 }
 
 /// A message of job `.0` and where its answer goes.
@@ -144,7 +165,7 @@ where
     let ranks = RANKS.read().unwrap_or_else(|p| p.into_inner());
     match ranks.as_ref().filter(|r| r.comm.size() > 1) {
         Some(ranks) => spread(ranks, threads, jobs, handle),
-        None => run_here(threads, jobs, handle),
+        None => run_here(threads, jobs, handle, &mut || {}),
     }
 }
 
@@ -227,10 +248,57 @@ where
             result: None,
         })
         .collect();
-    let local = run_here(threads, mine, &mut |k, m: M| {
-        sent[k].messages.push(cbor(&m));
-        handle(index[k], m)
-    });
+    let mail = &*ranks.mail;
+    let first = me == 0;
+    // On the first rank: how many messages of each job arrived live, and the ranks done.
+    let mut live = vec![0usize; n];
+    let mut done = vec![false; comm.size()];
+    done[0] = true;
+    let handle = std::cell::RefCell::new(handle);
+    let take_mail = |live: &mut [usize], done: &mut [bool]| {
+        while let Some((rank, bytes)) = mail.take() {
+            match uncbor::<Live>(&bytes) {
+                Ok(Live(job, Some(m))) if job < n => {
+                    live[job] += 1;
+                    if let Ok(m) = uncbor::<M>(&m) {
+                        let _ = (handle.borrow_mut())(job, m);
+                    }
+                }
+                _ => {
+                    if let Some(d) = done.get_mut(rank) {
+                        *d = true;
+                    }
+                }
+            }
+        }
+    };
+    let local = run_here(
+        threads,
+        mine,
+        &mut |k, m: M| {
+            let bytes = cbor(&m);
+            if !first {
+                mail.post(&cbor(&Live(index[k], Some(bytes.clone()))));
+            }
+            sent[k].messages.push(bytes);
+            (handle.borrow_mut())(index[k], m)
+        },
+        &mut || {
+            if first {
+                take_mail(&mut live, &mut done);
+            }
+        },
+    );
+    if first {
+        // The other ranks' messages until each says its jobs are done.
+        while !done.iter().all(|&d| d) {
+            take_mail(&mut live, &mut done);
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+    } else {
+        mail.post(&cbor(&Live(usize::MAX, None)));
+    }
+    let handle = handle.into_inner();
     dem::dist::share_samples(sample);
     let mut results: Vec<Option<Result<T>>> = (0..n).map(|_| None).collect();
     for ((s, result), folder) in sent.iter_mut().zip(local).zip(&folders) {
@@ -260,7 +328,9 @@ where
             }
         };
         for s in theirs {
-            for m in &s.messages {
+            // The first rank has handled the messages that came live already.
+            let handled = if first { live[s.job] } else { 0 };
+            for m in s.messages.iter().skip(handled) {
                 if let Ok(m) = uncbor::<M>(m) {
                     let _ = handle(s.job, m);
                 }
@@ -323,11 +393,13 @@ pub fn copy_tree(from: &Path, to: &Path) -> std::io::Result<()> {
     Ok(())
 }
 
-/// [`run`] in this process.
+/// [`run`] in this process; `idle` is called on the calling thread while it waits for
+/// the jobs' messages, at least every 20 ms.
 fn run_here<T: Send, M: Send>(
     threads: usize,
     jobs: Vec<Job<'_, T, M>>,
     handle: &mut dyn FnMut(usize, M) -> ControlFlow<()>,
+    idle: &mut dyn FnMut(),
 ) -> Vec<Option<Result<T>>> {
     let n = jobs.len();
     let lanes = threads.max(1).min(n.max(1));
@@ -380,13 +452,20 @@ fn run_here<T: Send, M: Send>(
             });
         }
         drop(tx);
-        for (k, message, answer) in rx {
-            let flow = handle(k, message);
-            if flow.is_break() {
-                stop.store(true, Ordering::SeqCst);
+        loop {
+            match rx.recv_timeout(std::time::Duration::from_millis(20)) {
+                Ok((k, message, answer)) => {
+                    let flow = handle(k, message);
+                    if flow.is_break() {
+                        stop.store(true, Ordering::SeqCst);
+                    }
+                    // The job waits for it (a job cannot end before its answer arrives).
+                    let _ = answer.send(flow);
+                }
+                Err(mpsc::RecvTimeoutError::Timeout) => {}
+                Err(mpsc::RecvTimeoutError::Disconnected) => break,
             }
-            // The job waits for it (a job cannot end before its answer arrives).
-            let _ = answer.send(flow);
+            idle();
         }
     });
     results.into_inner().unwrap_or_else(|p| p.into_inner())
