@@ -7,6 +7,7 @@
 //! own (removed at the end), except the folders of the jobs they ran, which they move
 //! into rank 0's output folder. A command that runs no DEM runs on rank 0 only.
 
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -34,6 +35,59 @@ impl dem::dist::Comm for World {
 
     fn size(&self) -> usize {
         Self::comm().size() as usize
+    }
+
+    fn all_gather_into(
+        &self,
+        mine: &[u8],
+        lens: Option<&[usize]>,
+        all: &mut Vec<u8>,
+        at: &mut Vec<Range<usize>>,
+    ) {
+        let world = Self::comm();
+        let size = world.size() as usize;
+        let counted: Vec<usize>;
+        let lens = match lens {
+            Some(l) => l,
+            None => {
+                let len = mine.len() as u64;
+                let mut lens = vec![0u64; size];
+                world.all_gather_into(&len, &mut lens[..]);
+                counted = lens.into_iter().map(|l| l as usize).collect();
+                &counted[..]
+            }
+        };
+        // Each rank sends at least one byte: the address of an empty slice of bytes is 1,
+        // which MPI reads as MPI_IN_PLACE.
+        let mine = if mine.is_empty() { &[0u8][..] } else { mine };
+        let count = |l: usize| {
+            i32::try_from(l.max(1)).expect("an exchange of more than 2 GiB from one rank")
+        };
+        let counts: Vec<i32> = lens.iter().map(|&l| count(l)).collect();
+        let displs: Vec<i32> = counts
+            .iter()
+            .scan(0, |at, &c| {
+                let d = *at;
+                *at += c;
+                Some(d)
+            })
+            .collect();
+        // The buffer keeps its memory from call to call (no zeroing of what MPI writes).
+        let total = counts.iter().map(|&c| c as usize).sum();
+        if all.len() < total {
+            all.resize(total, 0);
+        }
+        {
+            let mut part = PartitionMut::new(&mut all[..total], &counts[..], &displs[..]);
+            world.all_gather_varcount_into(mine, &mut part);
+        }
+        at.clear();
+        at.extend(
+            displs
+                .iter()
+                .zip(lens)
+                .map(|(&d, &l)| d as usize..d as usize + l),
+        );
     }
 
     fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>> {

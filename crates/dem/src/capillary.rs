@@ -162,7 +162,6 @@ impl PairStage for ChunkStage<'_> {
     #[inline(always)]
     fn pair(&mut self, k: usize, (i, j): (usize, usize), n: DVec3, d: f64, load: &mut PairLoad) {
         let settings = self.settings;
-        let table = &*settings.table;
         let was = self.bridge[k];
         let pc = &mut self.cache[k];
         if pc.rupt.is_nan() {
@@ -170,22 +169,7 @@ impl PairStage for ChunkStage<'_> {
             if !(was || settings.form_within_rupture || touching(ri, rj, d)) {
                 return;
             }
-            let sc = settings.scale(ri, rj);
-            let rupt_star = table.rupture_gap_star(sc.r, sc.u_star);
-            let rupt = sc.length(rupt_star);
-            *pc = PairCache {
-                rupt,
-                inv_rupt: if rupt > 0.0 { 1.0 / rupt } else { 0.0 },
-                rsum: ri + rj,
-                scale: sc.force_unit,
-                ..EMPTY
-            };
-            self.tables[k] = PairTable {
-                r: sc.r,
-                u: sc.u_star,
-                i_small: ri <= rj,
-                ..NO_TABLE
-            };
+            (*pc, self.tables[k]) = Capillary::fill(settings, ri, rj);
         }
         let gap = d - pc.rsum;
         let contact = gap_touches(gap, pc.rsum);
@@ -208,17 +192,48 @@ impl PairStage for ChunkStage<'_> {
         } else {
             locate(pc, gap, self.spec)
         };
+        Capillary::at_node(settings, pc, &mut self.tables[k], node);
+        if self.apply {
+            let f = lerp(pc.force, w) * pc.scale;
+            apply(load, f * self.factor[k], n, d, &mut self.acc);
+        }
+    }
+}
+
+impl Capillary {
+    /// The cache of a pair of spheres with radii `ri`, `rj` (i, j in the pair's
+    /// order) at `settings`, before its first segment: a pure function of them.
+    #[inline(always)]
+    fn fill(settings: &CapillarySettings, ri: f64, rj: f64) -> (PairCache, PairTable) {
+        let sc = settings.scale(ri, rj);
+        let rupt_star = settings.table.rupture_gap_star(sc.r, sc.u_star);
+        let rupt = sc.length(rupt_star);
+        let pc = PairCache {
+            rupt,
+            inv_rupt: if rupt > 0.0 { 1.0 / rupt } else { 0.0 },
+            rsum: ri + rj,
+            scale: sc.force_unit,
+            ..EMPTY
+        };
+        let pt = PairTable {
+            r: sc.r,
+            u: sc.u_star,
+            i_small: ri <= rj,
+            ..NO_TABLE
+        };
+        (pc, pt)
+    }
+
+    /// Bring a filled cache to the s segment whose lower node is `node` (the table
+    /// values there, a pure function of the pair's table coordinates and the node).
+    #[inline(always)]
+    fn at_node(settings: &CapillarySettings, pc: &mut PairCache, pt: &mut PairTable, node: usize) {
         if pc.node != node as u32 {
-            let pt = &mut self.tables[k];
-            let section = table.section(pt.r, pt.u);
+            let section = settings.table.section(pt.r, pt.u);
             let (lo, hi) = (section.node(node), section.node(node + 1));
             pc.node = node as u32;
             pc.force = [lo.force_star, hi.force_star];
             pt.delta = [[lo.delta1, hi.delta1], [lo.delta2, hi.delta2]];
-        }
-        if self.apply {
-            let f = lerp(pc.force, w) * pc.scale;
-            apply(load, f * self.factor[k], n, d, &mut self.acc);
         }
     }
 }

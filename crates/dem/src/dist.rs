@@ -14,12 +14,12 @@
 
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, RwLock};
+use std::sync::{Arc, Mutex, RwLock};
 use std::time::Instant;
 
 use glam::{DMat3, DVec3};
 
-use crate::capillary::{Capillary, ChunkBridges};
+use crate::capillary::ChunkBridges;
 use crate::contact::PairLoad;
 use crate::stress::PairSums;
 
@@ -31,6 +31,26 @@ pub trait Comm: Send + Sync {
     fn size(&self) -> usize;
     /// Every rank's `mine`, in rank order (a collective call: every rank makes it).
     fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>>;
+    /// Every rank's `mine`, in rank order, into one buffer `all`: rank r's bytes are
+    /// `all[at[r].clone()]` (a collective call). With `lens`, every rank's byte count,
+    /// known alike on every rank, no count is exchanged first. `all` and `at` are
+    /// overwritten; their memory is kept from call to call.
+    fn all_gather_into(
+        &self,
+        mine: &[u8],
+        lens: Option<&[usize]>,
+        all: &mut Vec<u8>,
+        at: &mut Vec<Range<usize>>,
+    ) {
+        let _ = lens;
+        all.clear();
+        at.clear();
+        for part in self.all_gather(mine) {
+            let start = all.len();
+            all.extend_from_slice(&part);
+            at.push(start..all.len());
+        }
+    }
 }
 
 /// The communicator the simulations of this process share their samples over.
@@ -88,10 +108,14 @@ pub fn owned_chunks(bounds: &[u32], rank: usize, size: usize) -> Range<usize> {
     cut(rank)..cut(rank + 1)
 }
 
-/// Bytes sent, messages and seconds spent in the exchanges of this process.
+/// Bytes sent, messages and nanoseconds spent in the exchanges of this process: in
+/// all, encoding, in the collectives (waiting for slower ranks included), decoding.
 static SENT: AtomicU64 = AtomicU64::new(0);
 static EXCHANGES: AtomicU64 = AtomicU64::new(0);
 static NANOS: AtomicU64 = AtomicU64::new(0);
+static ENCODE: AtomicU64 = AtomicU64::new(0);
+static GATHER: AtomicU64 = AtomicU64::new(0);
+static DECODE: AtomicU64 = AtomicU64::new(0);
 
 /// What the exchanges of this process have cost so far.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -100,86 +124,228 @@ pub struct Traffic {
     pub bytes_sent: u64,
     /// All-gathers made.
     pub exchanges: u64,
-    /// Wall time inside them (s), waiting for slower ranks included.
+    /// Wall time inside them (s), waiting for slower ranks included: the sum of the
+    /// three parts below.
     pub seconds: f64,
+    /// Of which writing this rank's bytes (s).
+    pub encode_seconds: f64,
+    /// Of which in the collectives (s), waiting for slower ranks included.
+    pub gather_seconds: f64,
+    /// Of which reading the other ranks' bytes into the arrays (s).
+    pub decode_seconds: f64,
 }
 
 /// The traffic of this process since it started.
 pub fn traffic() -> Traffic {
+    let s = |a: &AtomicU64| a.load(Ordering::Relaxed) as f64 * 1e-9;
     Traffic {
         bytes_sent: SENT.load(Ordering::Relaxed),
         exchanges: EXCHANGES.load(Ordering::Relaxed),
-        seconds: NANOS.load(Ordering::Relaxed) as f64 * 1e-9,
+        seconds: s(&NANOS),
+        encode_seconds: s(&ENCODE),
+        gather_seconds: s(&GATHER),
+        decode_seconds: s(&DECODE),
     }
 }
 
-/// All-gather `out` over `comm`, counted in [`traffic`].
-pub(crate) fn exchange(comm: &dyn Comm, out: &Wire) -> Vec<Vec<u8>> {
-    let t = Instant::now();
-    let all = comm.all_gather(&out.0);
-    SENT.fetch_add(out.0.len() as u64, Ordering::Relaxed);
-    EXCHANGES.fetch_add(1, Ordering::Relaxed);
-    NANOS.fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
-    all
+/// The buffers of the exchanges, kept from step to step (one sample is shared at a
+/// time: the exchanges are collective calls of every rank).
+#[derive(Debug, Default)]
+struct Scratch {
+    out: Wire,
+    all: Vec<u8>,
+    at: Vec<Range<usize>>,
 }
 
-/// The capillary part of a shared contact pass: the capillary state, each chunk's
-/// bridges, and the pairs' bridge flags, normals and distances.
-pub(crate) type WetShare<'a> = (
-    &'a mut Capillary,
-    &'a mut [ChunkBridges],
-    (&'a mut [bool], &'a mut [DVec3], &'a mut [f64]),
-);
+static SCRATCH: Mutex<Scratch> = Mutex::new(Scratch {
+    out: Wire(Vec::new()),
+    all: Vec::new(),
+    at: Vec::new(),
+});
+
+/// Bytes a [`Wire`] takes for one [`PairSums`].
+const SUMS_BYTES: usize = 13 * 8;
+/// Bytes a [`Wire`] takes for one [`PairLoad`], one spring, one normal and distance.
+const LOAD_BYTES: usize = 6 * 8;
+const SPRING_BYTES: usize = 3 * 8;
+const GEOMETRY_BYTES: usize = 4 * 8;
+
+/// The capillary part of a shared contact pass: each chunk's bridges (formed and
+/// broken, sums) and the pairs' bridge flags, normals and distances.
+pub(crate) struct WetShare<'a> {
+    pub(crate) parts: &'a mut [ChunkBridges],
+    pub(crate) bridge: &'a mut [bool],
+    pub(crate) normal: &'a mut [DVec3],
+    pub(crate) dist: &'a mut [f64],
+}
 
 /// After a contact pass in which each rank evaluated its [`owned_chunks`], give every
-/// rank what every chunk wrote: its sums, and its pairs' springs `shear` and `load`
-/// (and with `wet`, the capillary state). Every rank then holds the arrays of a
-/// one-process pass.
+/// rank what every later stage reads of every chunk: its sums and its pairs' `load`,
+/// and with `wet`, its bridges formed and broken (each rank sets the bridge flags of
+/// the others' pairs from them: a flag changes exactly when its pair's bridge forms or
+/// breaks). With `springs`, the pairs' springs `shear` travel too, and with
+/// `geometry`, the bridges' normals and distances (see [`share_pairs`] for when they
+/// must). Every rank then holds the arrays of a one-process pass that it reads; the
+/// capillary caches never travel (each rank refills those it reads,
+/// `Capillary::refresh`).
 pub(crate) fn share_pass(
     comm: &dyn Comm,
     bounds: &[u32],
     sums: &mut [PairSums],
     (shear, load): (&mut [DVec3], &mut [PairLoad]),
     mut wet: Option<WetShare>,
+    (springs, geometry): (bool, bool),
 ) {
+    if bounds.is_empty() {
+        return;
+    }
     let (me, size) = (comm.rank(), comm.size());
-    let own = owned_chunks(bounds, me, size);
-    let mut out = Wire::default();
-    for c in own.clone() {
-        out.sums(&sums[c]);
-        if let Some((_, parts, _)) = &wet {
-            parts[c].put(&mut out);
+    let geometry = geometry && wet.is_some();
+    let per_pair = LOAD_BYTES
+        + if springs { SPRING_BYTES } else { 0 }
+        + if geometry { GEOMETRY_BYTES } else { 0 };
+    let pairs_of = |rank: usize| {
+        let c = owned_chunks(bounds, rank, size);
+        (c.clone(), bounds[c.start] as usize..bounds[c.end] as usize)
+    };
+    // Dry, every rank's byte count is known: one collective.
+    let lens: Option<Vec<usize>> = wet.is_none().then(|| {
+        (0..size)
+            .map(|r| {
+                let (c, p) = pairs_of(r);
+                c.len() * SUMS_BYTES + p.len() * per_pair
+            })
+            .collect()
+    });
+    let (own, pairs) = pairs_of(me);
+    let encode = |out: &mut Wire| {
+        out.reserve(own.len() * 2 * SUMS_BYTES + pairs.len() * per_pair);
+        for c in own.clone() {
+            out.sums(&sums[c]);
+            if let Some(w) = &wet {
+                w.parts[c].put(out);
+            }
         }
-    }
-    let pairs = bounds[own.start] as usize..bounds[own.end] as usize;
-    for p in pairs.clone() {
-        out.vec3(shear[p]);
-        out.load(&load[p]);
-    }
-    if let Some((cap, _, (bridge, normal, dist))) = &wet {
-        cap.put(pairs, (bridge, normal, dist), &mut out);
-    }
-    for (rank, bytes) in exchange(comm, &out).iter().enumerate() {
+        out.loads(&load[pairs.clone()]);
+        if springs {
+            out.vec3s(&shear[pairs.clone()]);
+        }
+        if let Some(w) = wet.as_ref().filter(|_| geometry) {
+            out.vec3s(&w.normal[pairs.clone()]);
+            out.f64s(&w.dist[pairs.clone()]);
+        }
+    };
+    let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
+    let Scratch { out, all, at } = &mut *scratch;
+    let t0 = Instant::now();
+    out.0.clear();
+    encode(out);
+    let t1 = Instant::now();
+    comm.all_gather_into(&out.0, lens.as_deref(), all, at);
+    let t2 = Instant::now();
+    for (rank, range) in at.iter().enumerate() {
         if rank == me {
             continue;
         }
-        let theirs = owned_chunks(bounds, rank, size);
-        let mut r = Reader(bytes);
-        for c in theirs.clone() {
+        let mut r = Reader(&all[range.clone()]);
+        let (theirs, pairs) = pairs_of(rank);
+        for c in theirs {
             sums[c] = r.sums();
-            if let Some((_, parts, _)) = &mut wet {
-                parts[c] = ChunkBridges::get(&mut r);
+            if let Some(w) = &mut wet {
+                let part = ChunkBridges::get(&mut r);
+                for &p in part.formed() {
+                    w.bridge[p as usize] = true;
+                }
+                for &p in part.broken() {
+                    w.bridge[p as usize] = false;
+                }
+                w.parts[c] = part;
             }
         }
-        let pairs = bounds[theirs.start] as usize..bounds[theirs.end] as usize;
-        for p in pairs.clone() {
-            shear[p] = r.vec3();
-            load[p] = r.load();
+        r.loads(&mut load[pairs.clone()]);
+        if springs {
+            r.vec3s(&mut shear[pairs.clone()]);
         }
-        if let Some((cap, _, (bridge, normal, dist))) = &mut wet {
-            cap.get(pairs, (bridge, normal, dist), &mut r);
+        if let Some(w) = wet.as_mut().filter(|_| geometry) {
+            r.vec3s(&mut w.normal[pairs.clone()]);
+            r.f64s(&mut w.dist[pairs]);
         }
+        debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
     }
+    count(out.0.len(), (t0, t1, t2, Instant::now()));
+}
+
+/// Give every rank the springs `shear` (with `geometry`, also the normals and
+/// distances) of every rank's [`owned_chunks`] of the last contact pass. The contact
+/// pass keeps them current on the rank that evaluates the pair only: they must travel
+/// before anything else reads them: a neighbour rebuild (it carries the springs over
+/// and changes which rank evaluates a pair), a fusion count, and the end of a public
+/// call (snapshots, records).
+pub(crate) fn share_pairs(
+    comm: &dyn Comm,
+    bounds: &[u32],
+    shear: Option<&mut [DVec3]>,
+    geometry: Option<(&mut [DVec3], &mut [f64])>,
+) {
+    if bounds.is_empty() {
+        return;
+    }
+    let (me, size) = (comm.rank(), comm.size());
+    let per_pair = if shear.is_some() { SPRING_BYTES } else { 0 }
+        + if geometry.is_some() {
+            GEOMETRY_BYTES
+        } else {
+            0
+        };
+    let pairs_of = |rank: usize| {
+        let c = owned_chunks(bounds, rank, size);
+        bounds[c.start] as usize..bounds[c.end] as usize
+    };
+    let lens: Vec<usize> = (0..size).map(|r| pairs_of(r).len() * per_pair).collect();
+    let (mut shear, mut geometry) = (shear, geometry);
+    let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
+    let Scratch { out, all, at } = &mut *scratch;
+    let t0 = Instant::now();
+    out.0.clear();
+    let pairs = pairs_of(me);
+    if let Some(s) = &shear {
+        out.vec3s(&s[pairs.clone()]);
+    }
+    if let Some((n, d)) = &geometry {
+        out.vec3s(&n[pairs.clone()]);
+        out.f64s(&d[pairs]);
+    }
+    let t1 = Instant::now();
+    comm.all_gather_into(&out.0, Some(&lens), all, at);
+    let t2 = Instant::now();
+    for (rank, range) in at.iter().enumerate() {
+        if rank == me {
+            continue;
+        }
+        let mut r = Reader(&all[range.clone()]);
+        let pairs = pairs_of(rank);
+        if let Some(s) = &mut shear {
+            r.vec3s(&mut s[pairs.clone()]);
+        }
+        if let Some((n, d)) = &mut geometry {
+            r.vec3s(&mut n[pairs.clone()]);
+            r.f64s(&mut d[pairs]);
+        }
+        debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
+    }
+    count(out.0.len(), (t0, t1, t2, Instant::now()));
+}
+
+/// Count an exchange of `bytes` from this rank, timed at the start, after encoding,
+/// after the collectives and after decoding, in [`traffic`].
+fn count(bytes: usize, (t0, t1, t2, t3): (Instant, Instant, Instant, Instant)) {
+    let ns = |a: Instant, b: Instant| (b - a).as_nanos() as u64;
+    SENT.fetch_add(bytes as u64, Ordering::Relaxed);
+    EXCHANGES.fetch_add(1, Ordering::Relaxed);
+    NANOS.fetch_add(ns(t0, t3), Ordering::Relaxed);
+    ENCODE.fetch_add(ns(t0, t1), Ordering::Relaxed);
+    GATHER.fetch_add(ns(t1, t2), Ordering::Relaxed);
+    DECODE.fetch_add(ns(t2, t3), Ordering::Relaxed);
 }
 
 /// Bytes written for an exchange: little-endian, every f64 bit for bit.
@@ -187,6 +353,32 @@ pub(crate) fn share_pass(
 pub(crate) struct Wire(pub(crate) Vec<u8>);
 
 impl Wire {
+    fn reserve(&mut self, n: usize) {
+        self.0.reserve(n);
+    }
+    /// Append `v`, each item as the `N` f64 `f` makes of it.
+    #[inline]
+    fn put_all<T, const N: usize>(&mut self, v: &[T], f: impl Fn(&T) -> [f64; N]) {
+        let at = self.0.len();
+        self.0.resize(at + v.len() * N * 8, 0);
+        for (bytes, x) in self.0[at..].chunks_exact_mut(N * 8).zip(v) {
+            for (b, y) in bytes.chunks_exact_mut(8).zip(f(x)) {
+                b.copy_from_slice(&y.to_le_bytes());
+            }
+        }
+    }
+    pub(crate) fn f64s(&mut self, v: &[f64]) {
+        self.put_all(v, |&x| [x]);
+    }
+    pub(crate) fn vec3s(&mut self, v: &[DVec3]) {
+        self.put_all(v, |x| x.to_array());
+    }
+    pub(crate) fn loads(&mut self, v: &[PairLoad]) {
+        self.put_all(v, |l| {
+            let (f, m) = (l.force, l.moment);
+            [f.x, f.y, f.z, m.x, m.y, m.z]
+        });
+    }
     pub(crate) fn f64(&mut self, v: f64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
@@ -196,17 +388,10 @@ impl Wire {
     pub(crate) fn u64(&mut self, v: u64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    pub(crate) fn bool(&mut self, v: bool) {
-        self.0.push(u8::from(v));
-    }
     pub(crate) fn vec3(&mut self, v: DVec3) {
         for x in v.to_array() {
             self.f64(x);
         }
-    }
-    pub(crate) fn load(&mut self, l: &PairLoad) {
-        self.vec3(l.force);
-        self.vec3(l.moment);
     }
     pub(crate) fn sums(&mut self, s: &PairSums) {
         for x in s.tensor.to_cols_array() {
@@ -232,6 +417,31 @@ impl Reader<'_> {
         self.0 = rest;
         head.try_into().expect("split_at gave N bytes")
     }
+    /// Fill `out`, each item from the `N` f64 that [`Wire::put_all`] wrote of it.
+    #[inline]
+    fn get_all<T, const N: usize>(&mut self, out: &mut [T], f: impl Fn([f64; N]) -> T) {
+        let (head, rest) = self.0.split_at(out.len() * N * 8);
+        self.0 = rest;
+        for (x, bytes) in out.iter_mut().zip(head.chunks_exact(N * 8)) {
+            let mut v = [0.0; N];
+            for (y, b) in v.iter_mut().zip(bytes.chunks_exact(8)) {
+                *y = f64::from_le_bytes(b.try_into().expect("chunks of 8 bytes"));
+            }
+            *x = f(v);
+        }
+    }
+    pub(crate) fn f64s(&mut self, out: &mut [f64]) {
+        self.get_all(out, |[x]| x);
+    }
+    pub(crate) fn vec3s(&mut self, out: &mut [DVec3]) {
+        self.get_all(out, DVec3::from_array);
+    }
+    pub(crate) fn loads(&mut self, out: &mut [PairLoad]) {
+        self.get_all(out, |[a, b, c, d, e, f]| PairLoad {
+            force: DVec3::new(a, b, c),
+            moment: DVec3::new(d, e, f),
+        });
+    }
     pub(crate) fn f64(&mut self) -> f64 {
         f64::from_le_bytes(self.take())
     }
@@ -241,17 +451,8 @@ impl Reader<'_> {
     pub(crate) fn u64(&mut self) -> u64 {
         u64::from_le_bytes(self.take())
     }
-    pub(crate) fn bool(&mut self) -> bool {
-        self.take::<1>()[0] != 0
-    }
     pub(crate) fn vec3(&mut self) -> DVec3 {
         DVec3::new(self.f64(), self.f64(), self.f64())
-    }
-    pub(crate) fn load(&mut self) -> PairLoad {
-        PairLoad {
-            force: self.vec3(),
-            moment: self.vec3(),
-        }
     }
     pub(crate) fn sums(&mut self) -> PairSums {
         let mut m = [0.0; 9];
@@ -313,7 +514,10 @@ mod tests {
         };
         w.sums(&sums);
         w.list(&[3, 1, 4]);
-        w.bool(true);
+        w.loads(&[PairLoad {
+            force: DVec3::new(-0.0, 1e-310, 3.0),
+            moment: DVec3::new(f64::INFINITY, 5.0, -6.0),
+        }]);
         let mut r = Reader(&w.0);
         let back = r.sums();
         let bits = |s: &PairSums| {
@@ -329,7 +533,11 @@ mod tests {
         };
         assert_eq!(bits(&back), bits(&sums));
         assert_eq!(r.list(), vec![3, 1, 4]);
-        assert!(r.bool());
+        let mut load = [PairLoad::default()];
+        r.loads(&mut load);
+        assert_eq!(load[0].force.x.to_bits(), (-0.0f64).to_bits());
+        assert_eq!(load[0].force.y, 1e-310);
+        assert_eq!(load[0].moment.x, f64::INFINITY);
         assert!(r.0.is_empty());
     }
 }

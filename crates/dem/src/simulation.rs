@@ -232,10 +232,16 @@ impl Simulation {
     /// One step: neighbours → contact (geometry, contact law and bridge forces) →
     /// capillary (fusion counts) → cell → integration.
     pub fn step(&mut self) {
+        self.step_shared(true);
+    }
+
+    /// [`Simulation::step`]; with `complete`, a sample shared over ranks ends it with
+    /// every per-pair array on every rank (see [`Simulation::interactions`]).
+    fn step_shared(&mut self, complete: bool) {
         let recount = self
             .steps
             .is_multiple_of(self.params.fusion_interval.max(1));
-        let t = self.interactions(self.dt, recount);
+        let t = self.interactions(self.dt, recount, complete);
         let diag = self.stress.net_diagonal();
         let stiffness = self.contact_sums.stiffness / self.cell.volume();
         self.cell.strain_rate = servo::strain_rate(
@@ -265,16 +271,26 @@ impl Simulation {
 
     /// Run `n` steps.
     pub fn run(&mut self, n: u64) {
-        for _ in 0..n {
-            self.step();
+        for k in 0..n {
+            self.step_shared(k + 1 == n);
         }
     }
 
     /// Neighbours, geometry, contact and capillary forces and the stress tensors, with
     /// the tangential springs advanced over `dt` and fusion numbers recounted when
     /// asked; returns the time stamp after them.
-    fn interactions(&mut self, dt: f64, recount_fusion: bool) -> Instant {
+    ///
+    /// A sample shared over ranks (`dist`) has every rank evaluate its own chunks of
+    /// pairs and then exchange what every later stage reads: the loads, the sums and
+    /// the bridges formed and broken every step; the normals and distances of the
+    /// bridges in the steps that count fusion numbers (`recount_fusion`, or a bridge
+    /// formed); the springs before a neighbour rebuild. With `complete` (the end of a
+    /// public call: snapshots, records and clones read every pair), the springs,
+    /// normals and distances travel in any case. The capillary caches never travel:
+    /// each rank refills those it reads (`Capillary::refresh`).
+    fn interactions(&mut self, dt: f64, recount_fusion: bool, complete: bool) -> Instant {
         let t = Instant::now();
+        let comm = dist::sample_comm();
         let geometry = match &self.capillary {
             None => Geometry::None,
             Some(cap) if cap.settings().form_within_rupture => Geometry::All,
@@ -282,6 +298,11 @@ impl Simulation {
         };
         let trim = geometry == Geometry::Bridgeable && self.params.trim_unbridged;
         if self.neighbours.needs_rebuild(&self.cell, trim) {
+            // The rebuild carries the springs over: every rank needs all of them.
+            if let Some(c) = &comm {
+                let shear = Some(&mut self.pairs.shear[..]);
+                dist::share_pairs(&**c, &self.pairs.chunk_start, shear, None);
+            }
             let sort = self.params.sort_interval > 0
                 && self
                     .neighbours
@@ -320,7 +341,6 @@ impl Simulation {
         let shear = &mut self.pairs.shear;
         let buf = &mut self.buf;
         // A sample shared over ranks: each evaluates its chunks, then all exchange.
-        let comm = dist::sample_comm();
         let owned = match &comm {
             Some(c) => dist::owned_chunks(list.3, c.rank(), c.size()),
             None => 0..list.3.len().saturating_sub(1),
@@ -331,7 +351,15 @@ impl Simulation {
                 let (mut sums, _) =
                     contact::forces(law, state, cell, dt, list, shear, &mut buf.load, dry, owned);
                 if let Some(c) = &comm {
-                    dist::share_pass(&**c, list.3, &mut sums, (shear, &mut buf.load), None);
+                    let load = &mut buf.load;
+                    dist::share_pass(
+                        &**c,
+                        list.3,
+                        &mut sums,
+                        (shear, load),
+                        None,
+                        (complete, false),
+                    );
                 }
                 self.contact_sums = PairSums::total(&sums);
                 self.capillary_sums = PairSums::default();
@@ -360,17 +388,37 @@ impl Simulation {
                     shear,
                     &mut buf.load,
                     stages,
-                    owned,
+                    owned.clone(),
                 );
                 let mut parts: Vec<_> = stages.into_iter().map(ChunkStage::done).collect();
                 if let Some(c) = &comm {
-                    let geometry = (
-                        &mut self.pairs.bridge[..],
-                        &mut buf.normal[..],
-                        &mut buf.dist[..],
+                    // The fusion counts read every bridge's normal, distance and cache.
+                    let mut geometry = exact || complete;
+                    let wet = dist::WetShare {
+                        parts: &mut parts[..],
+                        bridge: &mut self.pairs.bridge[..],
+                        normal: &mut buf.normal[..],
+                        dist: &mut buf.dist[..],
+                    };
+                    let what = (complete, geometry);
+                    dist::share_pass(
+                        &**c,
+                        list.3,
+                        &mut sums,
+                        (shear, &mut buf.load),
+                        Some(wet),
+                        what,
                     );
-                    let wet = Some((&mut *cap, &mut parts[..], geometry));
-                    dist::share_pass(&**c, list.3, &mut sums, (shear, &mut buf.load), wet);
+                    if !geometry && parts.iter().any(|p| !p.formed().is_empty()) {
+                        let g = Some((&mut buf.normal[..], &mut buf.dist[..]));
+                        dist::share_pairs(&**c, list.3, None, g);
+                        geometry = true;
+                    }
+                    if geometry {
+                        let at = |c: usize| list.3.get(c).map_or(0, |&b| b as usize);
+                        let evaluated = at(owned.start)..at(owned.end);
+                        cap.refresh(evaluated, &state.radius, &self.pairs, &buf.dist);
+                    }
                 }
                 self.contact_sums = PairSums::total(&sums);
                 let t = self.timers.lap(Stage::Contact, t);
@@ -388,7 +436,7 @@ impl Simulation {
     /// Recompute neighbours, geometry, contact and capillary forces and stresses
     /// without moving anything or advancing tangential springs (frozen geometry).
     pub fn update_interactions(&mut self) {
-        self.interactions(0.0, true);
+        self.interactions(0.0, true, true);
     }
 }
 

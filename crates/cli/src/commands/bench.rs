@@ -185,6 +185,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "bytes_per_step": per_step(after.bytes_sent - traffic.bytes_sent),
         "messages_per_step": per_step(after.exchanges - traffic.exchanges),
         "seconds": after.seconds - traffic.seconds,
+        "encode_seconds": after.encode_seconds - traffic.encode_seconds,
+        "gather_seconds": after.gather_seconds - traffic.gather_seconds,
+        "decode_seconds": after.decode_seconds - traffic.decode_seconds,
     });
     if crate::console::silent() {
         return Ok(());

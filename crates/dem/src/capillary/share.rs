@@ -1,78 +1,16 @@
-//! The capillary state a rank's chunks wrote in the contact pass, written for and read
-//! by the other ranks of a shared sample (`crate::dist`): bridge flags, bridge
-//! geometry, the per-pair caches and each chunk's bridges formed and broken.
+//! What the capillary stage of a rank's chunks leaves for the other ranks of a shared
+//! sample (`crate::dist`): each chunk's bridges formed and broken and its stress sums.
+//! The per-pair caches do not travel: each rank refills the caches it reads
+//! ([`Capillary::refresh`]).
 
 use std::ops::Range;
 
-use glam::DVec3;
+use rayon::prelude::*;
 
-use super::cache::{PairCache, PairTable};
+use super::cache::locate;
 use super::{Capillary, ChunkBridges};
 use crate::dist::{Reader, Wire};
-
-impl Capillary {
-    /// Write the capillary state of pairs `pairs`.
-    pub(crate) fn put(
-        &self,
-        pairs: Range<usize>,
-        (bridge, normal, dist): (&[bool], &[DVec3], &[f64]),
-        out: &mut Wire,
-    ) {
-        for p in pairs {
-            out.bool(bridge[p]);
-            out.vec3(normal[p]);
-            out.f64(dist[p]);
-            let (c, t) = (&self.cache[p], &self.tables[p]);
-            for x in [c.rupt, c.inv_rupt, c.rsum, c.scale, c.force[0], c.force[1]] {
-                out.f64(x);
-            }
-            out.u32(c.node);
-            for x in [
-                t.r,
-                t.u,
-                t.delta[0][0],
-                t.delta[0][1],
-                t.delta[1][0],
-                t.delta[1][1],
-            ] {
-                out.f64(x);
-            }
-            out.bool(t.i_small);
-        }
-    }
-
-    /// Read the capillary state of pairs `pairs` that [`Capillary::put`] wrote.
-    pub(crate) fn get(
-        &mut self,
-        pairs: Range<usize>,
-        (bridge, normal, dist): (&mut [bool], &mut [DVec3], &mut [f64]),
-        r: &mut Reader,
-    ) {
-        for p in pairs {
-            bridge[p] = r.bool();
-            normal[p] = r.vec3();
-            dist[p] = r.f64();
-            let (rupt, inv_rupt, rsum, scale) = (r.f64(), r.f64(), r.f64(), r.f64());
-            let force = [r.f64(), r.f64()];
-            self.cache[p] = PairCache {
-                rupt,
-                inv_rupt,
-                rsum,
-                scale,
-                node: r.u32(),
-                force,
-            };
-            let (tr, tu) = (r.f64(), r.f64());
-            let delta = [[r.f64(), r.f64()], [r.f64(), r.f64()]];
-            self.tables[p] = PairTable {
-                r: tr,
-                u: tu,
-                i_small: r.bool(),
-                delta,
-            };
-        }
-    }
-}
+use crate::neighbours::Pairs;
 
 impl ChunkBridges {
     /// Write the bridges formed and broken and the stress sums of one chunk.
@@ -89,5 +27,53 @@ impl ChunkBridges {
             broken: r.list(),
             sums: r.sums(),
         }
+    }
+
+    /// The pairs whose bridge formed in this chunk.
+    pub(crate) fn formed(&self) -> &[u32] {
+        &self.formed
+    }
+
+    /// The pairs whose bridge broke in this chunk.
+    pub(crate) fn broken(&self) -> &[u32] {
+        &self.broken
+    }
+}
+
+impl Capillary {
+    /// Bring the caches of the bridged pairs outside `evaluated` (the pairs of the
+    /// chunks this rank evaluated) to what the pair stage of the rank that evaluated
+    /// them left: filled, and at the s segment of their distance `dist` (received from
+    /// that rank). A cache is a pure function of its pair's radii, the settings and
+    /// that segment, so every rank's refill gives the evaluating rank's values, bit
+    /// for bit (the stage's own [`Capillary::fill`] and [`Capillary::at_node`]).
+    pub(crate) fn refresh(
+        &mut self,
+        evaluated: Range<usize>,
+        radius: &[f64],
+        pairs: &Pairs,
+        dist: &[f64],
+    ) {
+        let settings = &self.settings;
+        let spec = settings.table.spec();
+        let at_contact = spec.segment(0.0);
+        let n = pairs.len().min(self.cache.len());
+        (&mut self.cache[..n], &mut self.tables[..n])
+            .into_par_iter()
+            .enumerate()
+            .filter(|(p, _)| pairs.bridge[*p] && !evaluated.contains(p))
+            .for_each(|(p, (pc, pt))| {
+                if pc.rupt.is_nan() {
+                    let (ri, rj) = (radius[pairs.i[p] as usize], radius[pairs.j[p] as usize]);
+                    (*pc, *pt) = Capillary::fill(settings, ri, rj);
+                }
+                let gap = dist[p] - pc.rsum;
+                let (node, _) = if gap <= 0.0 {
+                    at_contact
+                } else {
+                    locate(pc, gap, spec)
+                };
+                Capillary::at_node(settings, pc, pt, node);
+            });
     }
 }
