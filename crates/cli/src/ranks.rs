@@ -90,6 +90,30 @@ impl dem::dist::Comm for World {
         );
     }
 
+    /// A ring: in step k, each rank passes the part it got in step k − 1 (its own at
+    /// first) to the next rank and gets the previous rank's, straight into `data`.
+    fn all_gather_parts(&self, data: &mut [f64], parts: &[Range<usize>]) {
+        let world = Self::comm();
+        let (me, size) = (world.rank() as usize, world.size() as usize);
+        let (next, prev) = (
+            world.process_at_rank(((me + 1) % size) as i32),
+            world.process_at_rank(((me + size - 1) % size) as i32),
+        );
+        for k in 1..size {
+            let send = parts[(me + size + 1 - k) % size].clone();
+            let recv = parts[(me + size - k) % size].clone();
+            // The parts are disjoint: one lies wholly before the other.
+            let (send, recv) = if send.end <= recv.start {
+                let (head, tail) = data.split_at_mut(recv.start);
+                (&head[send], &mut tail[..recv.len()])
+            } else {
+                let (head, tail) = data.split_at_mut(send.start);
+                (&tail[..send.len()], &mut head[recv])
+            };
+            mpi::point_to_point::send_receive_into(send, &next, recv, &prev);
+        }
+    }
+
     fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>> {
         let world = Self::comm();
         let len = mine.len() as u64;

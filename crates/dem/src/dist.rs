@@ -51,6 +51,27 @@ pub trait Comm: Send + Sync {
             at.push(start..all.len());
         }
     }
+    /// Every rank's part of `data` to every rank, in place (a collective call): rank r
+    /// holds its own part `data[parts[r].clone()]` (the parts are disjoint and the same
+    /// on every rank); on return every rank holds every rank's part, bit for bit, and
+    /// the rest of `data` as it was.
+    fn all_gather_parts(&self, data: &mut [f64], parts: &[Range<usize>]) {
+        let me = self.rank();
+        let mine: Vec<u8> = data[parts[me].clone()]
+            .iter()
+            .flat_map(|x| x.to_le_bytes())
+            .collect();
+        for (rank, bytes) in self.all_gather(&mine).iter().enumerate() {
+            if rank != me {
+                for (x, b) in data[parts[rank].clone()]
+                    .iter_mut()
+                    .zip(bytes.chunks_exact(8))
+                {
+                    *x = f64::from_le_bytes(b.try_into().expect("chunks of 8 bytes"));
+                }
+            }
+        }
+    }
 }
 
 /// The communicator the simulations of this process share their samples over.
@@ -165,10 +186,45 @@ static SCRATCH: Mutex<Scratch> = Mutex::new(Scratch {
 
 /// Bytes a [`Wire`] takes for one [`PairSums`].
 const SUMS_BYTES: usize = 13 * 8;
-/// Bytes a [`Wire`] takes for one [`PairLoad`], one spring, one normal and distance.
-const LOAD_BYTES: usize = 6 * 8;
-const SPRING_BYTES: usize = 3 * 8;
-const GEOMETRY_BYTES: usize = 4 * 8;
+
+/// A slice of pair loads as the six f64 of each, in place.
+fn load_f64s(v: &mut [PairLoad]) -> &mut [f64] {
+    const _: () = assert!(size_of::<PairLoad>() == 6 * 8 && align_of::<PairLoad>() == 8);
+    // SAFETY: `PairLoad` is `repr(C)` of two `DVec3`, each `repr(C)` of three f64 (the
+    // assertion above: no padding), and every bit pattern is a valid f64.
+    unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<f64>(), v.len() * 6) }
+}
+
+/// A slice of vectors as the three f64 of each, in place.
+fn vec3_f64s(v: &mut [DVec3]) -> &mut [f64] {
+    const _: () = assert!(size_of::<DVec3>() == 3 * 8 && align_of::<DVec3>() == 8);
+    // SAFETY: `DVec3` is `repr(C)` of three f64 (the assertion above: no padding), and
+    // every bit pattern is a valid f64.
+    unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<f64>(), v.len() * 3) }
+}
+
+/// The pair ranges of every rank's [`owned_chunks`] of the chunk bounds `bounds`.
+fn pair_parts(bounds: &[u32], size: usize) -> Vec<Range<usize>> {
+    (0..size)
+        .map(|r| {
+            let c = owned_chunks(bounds, r, size);
+            bounds[c.start] as usize..bounds[c.end] as usize
+        })
+        .collect()
+}
+
+/// Give every rank every rank's `pairs` part of `data`, `width` f64 per pair, in place
+/// ([`Comm::all_gather_parts`]), counted in [`traffic`].
+fn share_parts(comm: &dyn Comm, data: &mut [f64], pairs: &[Range<usize>], width: usize) {
+    let t = Instant::now();
+    let parts: Vec<Range<usize>> = pairs
+        .iter()
+        .map(|p| p.start * width..p.end * width)
+        .collect();
+    comm.all_gather_parts(data, &parts);
+    let t2 = Instant::now();
+    count(parts[comm.rank()].len() * 8, (t, t, t2, t2));
+}
 
 /// The capillary part of a shared contact pass: each chunk's bridges (formed and
 /// broken, sums) and the pairs' bridge flags, normals and distances.
@@ -187,7 +243,8 @@ pub(crate) struct WetShare<'a> {
 /// `geometry`, the bridges' normals and distances (see [`share_pairs`] for when they
 /// must). Every rank then holds the arrays of a one-process pass that it reads; the
 /// capillary caches never travel (each rank refills those it reads,
-/// `Capillary::refresh`).
+/// `Capillary::refresh`). The per-chunk parts travel as bytes in one all-gather, the
+/// per-pair arrays in place, one all-gather each.
 pub(crate) fn share_pass(
     comm: &dyn Comm,
     bounds: &[u32],
@@ -200,79 +257,56 @@ pub(crate) fn share_pass(
         return;
     }
     let (me, size) = (comm.rank(), comm.size());
-    let geometry = geometry && wet.is_some();
-    let per_pair = LOAD_BYTES
-        + if springs { SPRING_BYTES } else { 0 }
-        + if geometry { GEOMETRY_BYTES } else { 0 };
-    let pairs_of = |rank: usize| {
-        let c = owned_chunks(bounds, rank, size);
-        (c.clone(), bounds[c.start] as usize..bounds[c.end] as usize)
-    };
+    let chunks: Vec<Range<usize>> = (0..size).map(|r| owned_chunks(bounds, r, size)).collect();
     // Dry, every rank's byte count is known: one collective.
-    let lens: Option<Vec<usize>> = wet.is_none().then(|| {
-        (0..size)
-            .map(|r| {
-                let (c, p) = pairs_of(r);
-                c.len() * SUMS_BYTES + p.len() * per_pair
-            })
-            .collect()
-    });
-    let (own, pairs) = pairs_of(me);
-    let encode = |out: &mut Wire| {
-        out.reserve(own.len() * 2 * SUMS_BYTES + pairs.len() * per_pair);
-        for c in own.clone() {
+    let lens: Option<Vec<usize>> = wet
+        .is_none()
+        .then(|| chunks.iter().map(|c| c.len() * SUMS_BYTES).collect());
+    {
+        let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
+        let Scratch { out, all, at } = &mut *scratch;
+        let t0 = Instant::now();
+        out.0.clear();
+        for c in chunks[me].clone() {
             out.sums(&sums[c]);
             if let Some(w) = &wet {
                 w.parts[c].put(out);
             }
         }
-        out.loads(&load[pairs.clone()]);
-        if springs {
-            out.vec3s(&shear[pairs.clone()]);
-        }
-        if let Some(w) = wet.as_ref().filter(|_| geometry) {
-            out.vec3s(&w.normal[pairs.clone()]);
-            out.f64s(&w.dist[pairs.clone()]);
-        }
-    };
-    let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
-    let Scratch { out, all, at } = &mut *scratch;
-    let t0 = Instant::now();
-    out.0.clear();
-    encode(out);
-    let t1 = Instant::now();
-    comm.all_gather_into(&out.0, lens.as_deref(), all, at);
-    let t2 = Instant::now();
-    for (rank, range) in at.iter().enumerate() {
-        if rank == me {
-            continue;
-        }
-        let mut r = Reader(&all[range.clone()]);
-        let (theirs, pairs) = pairs_of(rank);
-        for c in theirs {
-            sums[c] = r.sums();
-            if let Some(w) = &mut wet {
-                let part = ChunkBridges::get(&mut r);
-                for &p in part.formed() {
-                    w.bridge[p as usize] = true;
-                }
-                for &p in part.broken() {
-                    w.bridge[p as usize] = false;
-                }
-                w.parts[c] = part;
+        let t1 = Instant::now();
+        comm.all_gather_into(&out.0, lens.as_deref(), all, at);
+        let t2 = Instant::now();
+        for (rank, range) in at.iter().enumerate() {
+            if rank == me {
+                continue;
             }
+            let mut r = Reader(&all[range.clone()]);
+            for c in chunks[rank].clone() {
+                sums[c] = r.sums();
+                if let Some(w) = &mut wet {
+                    let part = ChunkBridges::get(&mut r);
+                    for &p in part.formed() {
+                        w.bridge[p as usize] = true;
+                    }
+                    for &p in part.broken() {
+                        w.bridge[p as usize] = false;
+                    }
+                    w.parts[c] = part;
+                }
+            }
+            debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
         }
-        r.loads(&mut load[pairs.clone()]);
-        if springs {
-            r.vec3s(&mut shear[pairs.clone()]);
-        }
-        if let Some(w) = wet.as_mut().filter(|_| geometry) {
-            r.vec3s(&mut w.normal[pairs.clone()]);
-            r.f64s(&mut w.dist[pairs]);
-        }
-        debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
+        count(out.0.len(), (t0, t1, t2, Instant::now()));
     }
-    count(out.0.len(), (t0, t1, t2, Instant::now()));
+    let pairs = pair_parts(bounds, size);
+    share_parts(comm, load_f64s(load), &pairs, 6);
+    if springs {
+        share_parts(comm, vec3_f64s(shear), &pairs, 3);
+    }
+    if let Some(w) = wet.filter(|_| geometry) {
+        share_parts(comm, vec3_f64s(w.normal), &pairs, 3);
+        share_parts(comm, w.dist, &pairs, 1);
+    }
 }
 
 /// Give every rank the springs `shear` (with `geometry`, also the normals and
@@ -290,50 +324,14 @@ pub(crate) fn share_pairs(
     if bounds.is_empty() {
         return;
     }
-    let (me, size) = (comm.rank(), comm.size());
-    let per_pair = if shear.is_some() { SPRING_BYTES } else { 0 }
-        + if geometry.is_some() {
-            GEOMETRY_BYTES
-        } else {
-            0
-        };
-    let pairs_of = |rank: usize| {
-        let c = owned_chunks(bounds, rank, size);
-        bounds[c.start] as usize..bounds[c.end] as usize
-    };
-    let lens: Vec<usize> = (0..size).map(|r| pairs_of(r).len() * per_pair).collect();
-    let (mut shear, mut geometry) = (shear, geometry);
-    let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
-    let Scratch { out, all, at } = &mut *scratch;
-    let t0 = Instant::now();
-    out.0.clear();
-    let pairs = pairs_of(me);
-    if let Some(s) = &shear {
-        out.vec3s(&s[pairs.clone()]);
+    let pairs = pair_parts(bounds, comm.size());
+    if let Some(s) = shear {
+        share_parts(comm, vec3_f64s(s), &pairs, 3);
     }
-    if let Some((n, d)) = &geometry {
-        out.vec3s(&n[pairs.clone()]);
-        out.f64s(&d[pairs]);
+    if let Some((n, d)) = geometry {
+        share_parts(comm, vec3_f64s(n), &pairs, 3);
+        share_parts(comm, d, &pairs, 1);
     }
-    let t1 = Instant::now();
-    comm.all_gather_into(&out.0, Some(&lens), all, at);
-    let t2 = Instant::now();
-    for (rank, range) in at.iter().enumerate() {
-        if rank == me {
-            continue;
-        }
-        let mut r = Reader(&all[range.clone()]);
-        let pairs = pairs_of(rank);
-        if let Some(s) = &mut shear {
-            r.vec3s(&mut s[pairs.clone()]);
-        }
-        if let Some((n, d)) = &mut geometry {
-            r.vec3s(&mut n[pairs.clone()]);
-            r.f64s(&mut d[pairs]);
-        }
-        debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
-    }
-    count(out.0.len(), (t0, t1, t2, Instant::now()));
 }
 
 /// Count an exchange of `bytes` from this rank, timed at the start, after encoding,
@@ -353,32 +351,6 @@ fn count(bytes: usize, (t0, t1, t2, t3): (Instant, Instant, Instant, Instant)) {
 pub(crate) struct Wire(pub(crate) Vec<u8>);
 
 impl Wire {
-    fn reserve(&mut self, n: usize) {
-        self.0.reserve(n);
-    }
-    /// Append `v`, each item as the `N` f64 `f` makes of it.
-    #[inline]
-    fn put_all<T, const N: usize>(&mut self, v: &[T], f: impl Fn(&T) -> [f64; N]) {
-        let at = self.0.len();
-        self.0.resize(at + v.len() * N * 8, 0);
-        for (bytes, x) in self.0[at..].chunks_exact_mut(N * 8).zip(v) {
-            for (b, y) in bytes.chunks_exact_mut(8).zip(f(x)) {
-                b.copy_from_slice(&y.to_le_bytes());
-            }
-        }
-    }
-    pub(crate) fn f64s(&mut self, v: &[f64]) {
-        self.put_all(v, |&x| [x]);
-    }
-    pub(crate) fn vec3s(&mut self, v: &[DVec3]) {
-        self.put_all(v, |x| x.to_array());
-    }
-    pub(crate) fn loads(&mut self, v: &[PairLoad]) {
-        self.put_all(v, |l| {
-            let (f, m) = (l.force, l.moment);
-            [f.x, f.y, f.z, m.x, m.y, m.z]
-        });
-    }
     pub(crate) fn f64(&mut self, v: f64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
@@ -416,31 +388,6 @@ impl Reader<'_> {
         let (head, rest) = self.0.split_at(N);
         self.0 = rest;
         head.try_into().expect("split_at gave N bytes")
-    }
-    /// Fill `out`, each item from the `N` f64 that [`Wire::put_all`] wrote of it.
-    #[inline]
-    fn get_all<T, const N: usize>(&mut self, out: &mut [T], f: impl Fn([f64; N]) -> T) {
-        let (head, rest) = self.0.split_at(out.len() * N * 8);
-        self.0 = rest;
-        for (x, bytes) in out.iter_mut().zip(head.chunks_exact(N * 8)) {
-            let mut v = [0.0; N];
-            for (y, b) in v.iter_mut().zip(bytes.chunks_exact(8)) {
-                *y = f64::from_le_bytes(b.try_into().expect("chunks of 8 bytes"));
-            }
-            *x = f(v);
-        }
-    }
-    pub(crate) fn f64s(&mut self, out: &mut [f64]) {
-        self.get_all(out, |[x]| x);
-    }
-    pub(crate) fn vec3s(&mut self, out: &mut [DVec3]) {
-        self.get_all(out, DVec3::from_array);
-    }
-    pub(crate) fn loads(&mut self, out: &mut [PairLoad]) {
-        self.get_all(out, |[a, b, c, d, e, f]| PairLoad {
-            force: DVec3::new(a, b, c),
-            moment: DVec3::new(d, e, f),
-        });
     }
     pub(crate) fn f64(&mut self) -> f64 {
         f64::from_le_bytes(self.take())
@@ -514,10 +461,6 @@ mod tests {
         };
         w.sums(&sums);
         w.list(&[3, 1, 4]);
-        w.loads(&[PairLoad {
-            force: DVec3::new(-0.0, 1e-310, 3.0),
-            moment: DVec3::new(f64::INFINITY, 5.0, -6.0),
-        }]);
         let mut r = Reader(&w.0);
         let back = r.sums();
         let bits = |s: &PairSums| {
@@ -533,11 +476,34 @@ mod tests {
         };
         assert_eq!(bits(&back), bits(&sums));
         assert_eq!(r.list(), vec![3, 1, 4]);
-        let mut load = [PairLoad::default()];
-        r.loads(&mut load);
-        assert_eq!(load[0].force.x.to_bits(), (-0.0f64).to_bits());
-        assert_eq!(load[0].force.y, 1e-310);
-        assert_eq!(load[0].moment.x, f64::INFINITY);
         assert!(r.0.is_empty());
+    }
+
+    #[test]
+    fn loads_and_vectors_are_shared_as_their_f64_in_order() {
+        let mut loads = [PairLoad {
+            force: DVec3::new(-0.0, 1e-310, 3.0),
+            moment: DVec3::new(f64::INFINITY, 5.0, -6.0),
+        }; 2];
+        loads[1].moment.z = 7.0;
+        let bits: Vec<u64> = load_f64s(&mut loads).iter().map(|x| x.to_bits()).collect();
+        let want = [
+            -0.0,
+            1e-310,
+            3.0,
+            f64::INFINITY,
+            5.0,
+            -6.0,
+            -0.0,
+            1e-310,
+            3.0,
+            f64::INFINITY,
+            5.0,
+            7.0,
+        ];
+        assert_eq!(bits, want.map(f64::to_bits));
+        let mut v = [DVec3::new(1.0, 2.0, 3.0), DVec3::new(4.0, 5.0, 6.0)];
+        vec3_f64s(&mut v)[4] = -5.0;
+        assert_eq!(v[1], DVec3::new(4.0, -5.0, 6.0));
     }
 }
