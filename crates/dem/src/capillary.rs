@@ -508,28 +508,8 @@ impl Capillary {
         buf: &PairBuffers,
         adjacency: &Adjacency,
     ) {
-        // The bridged pairs with an end on sphere s, with the side of the pair it is.
-        let ends_on = |s: u32| {
-            let s = s as usize;
-            let as_i = adjacency.as_i_start[s]..adjacency.as_i_start[s + 1];
-            let as_j = &adjacency.as_j
-                [adjacency.as_j_start[s] as usize..adjacency.as_j_start[s + 1] as usize];
-            as_i.map(|p| (p, true))
-                .chain(as_j.iter().map(|&p| (p, false)))
-                .filter(|&(p, _)| pairs.bridge[p as usize])
-        };
-        let mut spheres: Vec<u32> = formed
-            .iter()
-            .flat_map(|&p| [pairs.i[p as usize], pairs.j[p as usize]])
-            .collect();
-        spheres.sort_unstable();
-        spheres.dedup();
-        let mut near: Vec<u32> = spheres
-            .iter()
-            .flat_map(|&s| ends_on(s).map(|(p, _)| p))
-            .collect();
-        near.sort_unstable();
-        near.dedup();
+        let ends_on = |s: u32| bridges_on(s, pairs, adjacency);
+        let near = bridges_on_spheres_of(formed, pairs, adjacency);
         // Direction from the sphere and filling angle of pair p's end on side i or j.
         let end = |p: u32, on_i: bool| {
             let (_, delta_i, delta_j) = self.evaluate(p as usize, buf.dist[p as usize]);
@@ -554,6 +534,15 @@ impl Capillary {
             self.fusion[p as usize] = m;
             self.factor[p as usize] = self.settings.rule.factor(m);
         }
+    }
+
+    /// The bridges whose normal, distance and cache [`Capillary::finish`] reads when it
+    /// counts the fusion numbers near the bridges `formed` (not in a recount step): those
+    /// with an end on a sphere of a bridge with an end on a sphere of a formed one
+    /// (sorted).
+    pub(crate) fn read_near(formed: &[u32], pairs: &Pairs, adjacency: &Adjacency) -> Vec<u32> {
+        let near = bridges_on_spheres_of(formed, pairs, adjacency);
+        bridges_on_spheres_of(&near, pairs, adjacency)
     }
 
     /// Recount the fusion number of every bridge.
@@ -585,4 +574,36 @@ impl Capillary {
         self.geoms = geoms;
         self.recount = false;
     }
+}
+
+/// The bridged pairs with an end on sphere `s`, with whether it is their sphere i.
+fn bridges_on<'a>(
+    s: u32,
+    pairs: &'a Pairs,
+    adjacency: &'a Adjacency,
+) -> impl Iterator<Item = (u32, bool)> + 'a {
+    let s = s as usize;
+    let as_i = adjacency.as_i_start[s]..adjacency.as_i_start[s + 1];
+    let as_j =
+        &adjacency.as_j[adjacency.as_j_start[s] as usize..adjacency.as_j_start[s + 1] as usize];
+    as_i.map(|p| (p, true))
+        .chain(as_j.iter().map(|&p| (p, false)))
+        .filter(|&(p, _)| pairs.bridge[p as usize])
+}
+
+/// The bridged pairs with an end on a sphere of one of the pairs `of` (sorted, once each).
+fn bridges_on_spheres_of(of: &[u32], pairs: &Pairs, adjacency: &Adjacency) -> Vec<u32> {
+    let mut spheres: Vec<u32> = of
+        .iter()
+        .flat_map(|&p| [pairs.i[p as usize], pairs.j[p as usize]])
+        .collect();
+    spheres.sort_unstable();
+    spheres.dedup();
+    let mut near: Vec<u32> = spheres
+        .iter()
+        .flat_map(|&s| bridges_on(s, pairs, adjacency).map(|(p, _)| p))
+        .collect();
+    near.sort_unstable();
+    near.dedup();
+    near
 }

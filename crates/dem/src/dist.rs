@@ -334,6 +334,51 @@ pub(crate) fn share_pairs(
     }
 }
 
+/// Give every rank the normals and distances of the pairs `listed` (sorted) from the
+/// rank whose [`owned_chunks`] of the last contact pass hold them: the bridges a fusion
+/// count near new bridges reads (`Capillary::read_near`), known alike on every rank.
+pub(crate) fn share_listed(
+    comm: &dyn Comm,
+    bounds: &[u32],
+    listed: &[u32],
+    (normal, dist): (&mut [DVec3], &mut [f64]),
+) {
+    if bounds.is_empty() {
+        return;
+    }
+    let (me, size) = (comm.rank(), comm.size());
+    let of = |r: &Range<usize>| {
+        let from = listed.partition_point(|&p| (p as usize) < r.start);
+        let to = listed.partition_point(|&p| (p as usize) < r.end);
+        &listed[from..to]
+    };
+    let pairs = pair_parts(bounds, size);
+    let lens: Vec<usize> = pairs.iter().map(|r| of(r).len() * 32).collect();
+    let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
+    let Scratch { out, all, at } = &mut *scratch;
+    let t0 = Instant::now();
+    out.0.clear();
+    for &p in of(&pairs[me]) {
+        out.vec3(normal[p as usize]);
+        out.f64(dist[p as usize]);
+    }
+    let t1 = Instant::now();
+    comm.all_gather_into(&out.0, Some(&lens), all, at);
+    let t2 = Instant::now();
+    for (rank, range) in at.iter().enumerate() {
+        if rank == me {
+            continue;
+        }
+        let mut r = Reader(&all[range.clone()]);
+        for &p in of(&pairs[rank]) {
+            normal[p as usize] = r.vec3();
+            dist[p as usize] = r.f64();
+        }
+        debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
+    }
+    count(out.0.len(), (t0, t1, t2, Instant::now()));
+}
+
 /// Count an exchange of `bytes` from this rank, timed at the start, after encoding,
 /// after the collectives and after decoding, in [`traffic`].
 fn count(bytes: usize, (t0, t1, t2, t3): (Instant, Instant, Instant, Instant)) {

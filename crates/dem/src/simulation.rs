@@ -393,7 +393,7 @@ impl Simulation {
                 let mut parts: Vec<_> = stages.into_iter().map(ChunkStage::done).collect();
                 if let Some(c) = &comm {
                     // The fusion counts read every bridge's normal, distance and cache.
-                    let mut geometry = exact || complete;
+                    let geometry = exact || complete;
                     let wet = dist::WetShare {
                         parts: &mut parts[..],
                         bridge: &mut self.pairs.bridge[..],
@@ -409,15 +409,22 @@ impl Simulation {
                         Some(wet),
                         what,
                     );
-                    if !geometry && parts.iter().any(|p| !p.formed().is_empty()) {
-                        let g = Some((&mut buf.normal[..], &mut buf.dist[..]));
-                        dist::share_pairs(&**c, list.3, None, g);
-                        geometry = true;
-                    }
+                    let at = |c: usize| list.3.get(c).map_or(0, |&b| b as usize);
+                    let evaluated = at(owned.start)..at(owned.end);
                     if geometry {
-                        let at = |c: usize| list.3.get(c).map_or(0, |&b| b as usize);
-                        let evaluated = at(owned.start)..at(owned.end);
-                        cap.refresh(evaluated, &state.radius, &self.pairs, &buf.dist);
+                        cap.refresh(evaluated, &state.radius, &self.pairs, &buf.dist, None);
+                    } else if parts.iter().any(|p| !p.formed().is_empty()) {
+                        // Only the bridges near the new ones are counted.
+                        let formed: Vec<u32> = parts
+                            .iter()
+                            .flat_map(|p| p.formed().iter().copied())
+                            .collect();
+                        let adjacency = self.neighbours.adjacency();
+                        let read = Capillary::read_near(&formed, &self.pairs, adjacency);
+                        let g = (&mut buf.normal[..], &mut buf.dist[..]);
+                        dist::share_listed(&**c, list.3, &read, g);
+                        let (radius, listed) = (&state.radius, Some(&read[..]));
+                        cap.refresh(evaluated, radius, &self.pairs, &buf.dist, listed);
                     }
                 }
                 self.contact_sums = PairSums::total(&sums);
