@@ -40,6 +40,8 @@ print(json.dumps({
     "rate": d["particle_steps_per_second"], "ranks": d.get("ranks", 1),
     "exchange_bytes_per_step": x.get("bytes_per_step"), "exchanges_per_step": x.get("messages_per_step"),
     "exchange_ms_per_step": 1e3 * x.get("seconds", 0) / d["steps"],
+    **{f"exchange_{k}_ms_per_step": 1e3 * x.get(f"{k}_seconds", 0) / d["steps"]
+       for k in ("encode", "gather", "decode")},
     "step_ms": 1e3 * d["wall_seconds"] / d["steps"],
     "rss_rank0_b_per_sphere": (d["resident_peak_bytes"] or 0) / d["particles"],
     "pairs_per_particle": d["pairs_per_particle"],
