@@ -3,11 +3,15 @@
 //!
 //! Every rank holds the whole sample and runs the whole step but the contact pass,
 //! which each rank runs on its own contiguous range of pair chunks
-//! ([`owned_chunks`]). The ranks then exchange what their chunks wrote (springs, pair
-//! loads, bridge flags, geometry and caches, per-chunk sums, bridges formed and broken)
-//! in one all-gather, so that each rank holds exactly the arrays one process would
-//! have computed. The per-chunk sums are then added in chunk order as in one process:
-//! the numbers are those of the one-process run, bit for bit, whatever the rank count.
+//! ([`owned_chunks`]). The ranks then exchange what the later stages read of what
+//! their chunks wrote: every step the per-chunk sums, the bridges formed and broken and
+//! the pair loads (`share_pass`); the springs, the bridges' normals and distances only
+//! in the steps that read them (`share_pairs`, `share_listed`); the capillary caches
+//! never (each rank refills those it reads). Each rank then holds exactly the arrays
+//! one process would have computed wherever they are read, and all of them between two
+//! calls of `Simulation::run`. The per-chunk sums are added in chunk order as in one
+//! process: the numbers are those of the one-process run, bit for bit, whatever the
+//! rank count.
 //!
 //! The engine knows nothing of MPI: the command line installs a [`Comm`] (rsmpi's
 //! world communicator, with the `mpi` feature of `sscc-cli`) with [`share_samples`].
@@ -143,7 +147,7 @@ static DECODE: AtomicU64 = AtomicU64::new(0);
 pub struct Traffic {
     /// Bytes this rank contributed to all-gathers.
     pub bytes_sent: u64,
-    /// All-gathers made.
+    /// All-gathers made (of the chunk sums, or in place of one per-pair array).
     pub exchanges: u64,
     /// Wall time inside them (s), waiting for slower ranks included: the sum of the
     /// three parts below.
