@@ -162,7 +162,6 @@ impl PairStage for ChunkStage<'_> {
     #[inline(always)]
     fn pair(&mut self, k: usize, (i, j): (usize, usize), n: DVec3, d: f64, load: &mut PairLoad) {
         let settings = self.settings;
-        let table = &*settings.table;
         let was = self.bridge[k];
         let pc = &mut self.cache[k];
         if pc.rupt.is_nan() {
@@ -170,22 +169,7 @@ impl PairStage for ChunkStage<'_> {
             if !(was || settings.form_within_rupture || touching(ri, rj, d)) {
                 return;
             }
-            let sc = settings.scale(ri, rj);
-            let rupt_star = table.rupture_gap_star(sc.r, sc.u_star);
-            let rupt = sc.length(rupt_star);
-            *pc = PairCache {
-                rupt,
-                inv_rupt: if rupt > 0.0 { 1.0 / rupt } else { 0.0 },
-                rsum: ri + rj,
-                scale: sc.force_unit,
-                ..EMPTY
-            };
-            self.tables[k] = PairTable {
-                r: sc.r,
-                u: sc.u_star,
-                i_small: ri <= rj,
-                ..NO_TABLE
-            };
+            (*pc, self.tables[k]) = Capillary::fill(settings, ri, rj);
         }
         let gap = d - pc.rsum;
         let contact = gap_touches(gap, pc.rsum);
@@ -208,17 +192,48 @@ impl PairStage for ChunkStage<'_> {
         } else {
             locate(pc, gap, self.spec)
         };
+        Capillary::at_node(settings, pc, &mut self.tables[k], node);
+        if self.apply {
+            let f = lerp(pc.force, w) * pc.scale;
+            apply(load, f * self.factor[k], n, d, &mut self.acc);
+        }
+    }
+}
+
+impl Capillary {
+    /// The cache of a pair of spheres with radii `ri`, `rj` (i, j in the pair's
+    /// order) at `settings`, before its first segment: a pure function of them.
+    #[inline(always)]
+    fn fill(settings: &CapillarySettings, ri: f64, rj: f64) -> (PairCache, PairTable) {
+        let sc = settings.scale(ri, rj);
+        let rupt_star = settings.table.rupture_gap_star(sc.r, sc.u_star);
+        let rupt = sc.length(rupt_star);
+        let pc = PairCache {
+            rupt,
+            inv_rupt: if rupt > 0.0 { 1.0 / rupt } else { 0.0 },
+            rsum: ri + rj,
+            scale: sc.force_unit,
+            ..EMPTY
+        };
+        let pt = PairTable {
+            r: sc.r,
+            u: sc.u_star,
+            i_small: ri <= rj,
+            ..NO_TABLE
+        };
+        (pc, pt)
+    }
+
+    /// Bring a filled cache to the s segment whose lower node is `node` (the table
+    /// values there, a pure function of the pair's table coordinates and the node).
+    #[inline(always)]
+    fn at_node(settings: &CapillarySettings, pc: &mut PairCache, pt: &mut PairTable, node: usize) {
         if pc.node != node as u32 {
-            let pt = &mut self.tables[k];
-            let section = table.section(pt.r, pt.u);
+            let section = settings.table.section(pt.r, pt.u);
             let (lo, hi) = (section.node(node), section.node(node + 1));
             pc.node = node as u32;
             pc.force = [lo.force_star, hi.force_star];
             pt.delta = [[lo.delta1, hi.delta1], [lo.delta2, hi.delta2]];
-        }
-        if self.apply {
-            let f = lerp(pc.force, w) * pc.scale;
-            apply(load, f * self.factor[k], n, d, &mut self.acc);
         }
     }
 }
@@ -493,28 +508,8 @@ impl Capillary {
         buf: &PairBuffers,
         adjacency: &Adjacency,
     ) {
-        // The bridged pairs with an end on sphere s, with the side of the pair it is.
-        let ends_on = |s: u32| {
-            let s = s as usize;
-            let as_i = adjacency.as_i_start[s]..adjacency.as_i_start[s + 1];
-            let as_j = &adjacency.as_j
-                [adjacency.as_j_start[s] as usize..adjacency.as_j_start[s + 1] as usize];
-            as_i.map(|p| (p, true))
-                .chain(as_j.iter().map(|&p| (p, false)))
-                .filter(|&(p, _)| pairs.bridge[p as usize])
-        };
-        let mut spheres: Vec<u32> = formed
-            .iter()
-            .flat_map(|&p| [pairs.i[p as usize], pairs.j[p as usize]])
-            .collect();
-        spheres.sort_unstable();
-        spheres.dedup();
-        let mut near: Vec<u32> = spheres
-            .iter()
-            .flat_map(|&s| ends_on(s).map(|(p, _)| p))
-            .collect();
-        near.sort_unstable();
-        near.dedup();
+        let ends_on = |s: u32| bridges_on(s, pairs, adjacency);
+        let near = bridges_on_spheres_of(formed, pairs, adjacency);
         // Direction from the sphere and filling angle of pair p's end on side i or j.
         let end = |p: u32, on_i: bool| {
             let (_, delta_i, delta_j) = self.evaluate(p as usize, buf.dist[p as usize]);
@@ -539,6 +534,15 @@ impl Capillary {
             self.fusion[p as usize] = m;
             self.factor[p as usize] = self.settings.rule.factor(m);
         }
+    }
+
+    /// The bridges whose normal, distance and cache [`Capillary::finish`] reads when it
+    /// counts the fusion numbers near the bridges `formed` (not in a recount step): those
+    /// with an end on a sphere of a bridge with an end on a sphere of a formed one
+    /// (sorted).
+    pub(crate) fn read_near(formed: &[u32], pairs: &Pairs, adjacency: &Adjacency) -> Vec<u32> {
+        let near = bridges_on_spheres_of(formed, pairs, adjacency);
+        bridges_on_spheres_of(&near, pairs, adjacency)
     }
 
     /// Recount the fusion number of every bridge.
@@ -570,4 +574,36 @@ impl Capillary {
         self.geoms = geoms;
         self.recount = false;
     }
+}
+
+/// The bridged pairs with an end on sphere `s`, with whether it is their sphere i.
+fn bridges_on<'a>(
+    s: u32,
+    pairs: &'a Pairs,
+    adjacency: &'a Adjacency,
+) -> impl Iterator<Item = (u32, bool)> + 'a {
+    let s = s as usize;
+    let as_i = adjacency.as_i_start[s]..adjacency.as_i_start[s + 1];
+    let as_j =
+        &adjacency.as_j[adjacency.as_j_start[s] as usize..adjacency.as_j_start[s + 1] as usize];
+    as_i.map(|p| (p, true))
+        .chain(as_j.iter().map(|&p| (p, false)))
+        .filter(|&(p, _)| pairs.bridge[p as usize])
+}
+
+/// The bridged pairs with an end on a sphere of one of the pairs `of` (sorted, once each).
+fn bridges_on_spheres_of(of: &[u32], pairs: &Pairs, adjacency: &Adjacency) -> Vec<u32> {
+    let mut spheres: Vec<u32> = of
+        .iter()
+        .flat_map(|&p| [pairs.i[p as usize], pairs.j[p as usize]])
+        .collect();
+    spheres.sort_unstable();
+    spheres.dedup();
+    let mut near: Vec<u32> = spheres
+        .iter()
+        .flat_map(|&s| bridges_on(s, pairs, adjacency).map(|(p, _)| p))
+        .collect();
+    near.sort_unstable();
+    near.dedup();
+    near
 }

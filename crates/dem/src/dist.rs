@@ -3,23 +3,27 @@
 //!
 //! Every rank holds the whole sample and runs the whole step but the contact pass,
 //! which each rank runs on its own contiguous range of pair chunks
-//! ([`owned_chunks`]). The ranks then exchange what their chunks wrote (springs, pair
-//! loads, bridge flags, geometry and caches, per-chunk sums, bridges formed and broken)
-//! in one all-gather, so that each rank holds exactly the arrays one process would
-//! have computed. The per-chunk sums are then added in chunk order as in one process:
-//! the numbers are those of the one-process run, bit for bit, whatever the rank count.
+//! ([`owned_chunks`]). The ranks then exchange what the later stages read of what
+//! their chunks wrote: every step the per-chunk sums, the bridges formed and broken and
+//! the pair loads (`share_pass`); the springs, the bridges' normals and distances only
+//! in the steps that read them (`share_pairs`, `share_listed`); the capillary caches
+//! never (each rank refills those it reads). Each rank then holds exactly the arrays
+//! one process would have computed wherever they are read, and all of them between two
+//! calls of `Simulation::run`. The per-chunk sums are added in chunk order as in one
+//! process: the numbers are those of the one-process run, bit for bit, whatever the
+//! rank count.
 //!
 //! The engine knows nothing of MPI: the command line installs a [`Comm`] (rsmpi's
 //! world communicator, with the `mpi` feature of `sscc-cli`) with [`share_samples`].
 
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
-use std::sync::{Arc, RwLock};
+use std::sync::{Arc, Mutex, RwLock};
 use std::time::Instant;
 
 use glam::{DMat3, DVec3};
 
-use crate::capillary::{Capillary, ChunkBridges};
+use crate::capillary::ChunkBridges;
 use crate::contact::PairLoad;
 use crate::stress::PairSums;
 
@@ -31,6 +35,47 @@ pub trait Comm: Send + Sync {
     fn size(&self) -> usize;
     /// Every rank's `mine`, in rank order (a collective call: every rank makes it).
     fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>>;
+    /// Every rank's `mine`, in rank order, into one buffer `all`: rank r's bytes are
+    /// `all[at[r].clone()]` (a collective call). With `lens`, every rank's byte count,
+    /// known alike on every rank, no count is exchanged first. `all` and `at` are
+    /// overwritten; their memory is kept from call to call.
+    fn all_gather_into(
+        &self,
+        mine: &[u8],
+        lens: Option<&[usize]>,
+        all: &mut Vec<u8>,
+        at: &mut Vec<Range<usize>>,
+    ) {
+        let _ = lens;
+        all.clear();
+        at.clear();
+        for part in self.all_gather(mine) {
+            let start = all.len();
+            all.extend_from_slice(&part);
+            at.push(start..all.len());
+        }
+    }
+    /// Every rank's part of `data` to every rank, in place (a collective call): rank r
+    /// holds its own part `data[parts[r].clone()]` (the parts are disjoint and the same
+    /// on every rank); on return every rank holds every rank's part, bit for bit, and
+    /// the rest of `data` as it was.
+    fn all_gather_parts(&self, data: &mut [f64], parts: &[Range<usize>]) {
+        let me = self.rank();
+        let mine: Vec<u8> = data[parts[me].clone()]
+            .iter()
+            .flat_map(|x| x.to_le_bytes())
+            .collect();
+        for (rank, bytes) in self.all_gather(&mine).iter().enumerate() {
+            if rank != me {
+                for (x, b) in data[parts[rank].clone()]
+                    .iter_mut()
+                    .zip(bytes.chunks_exact(8))
+                {
+                    *x = f64::from_le_bytes(b.try_into().expect("chunks of 8 bytes"));
+                }
+            }
+        }
+    }
 }
 
 /// The communicator the simulations of this process share their samples over.
@@ -88,98 +133,266 @@ pub fn owned_chunks(bounds: &[u32], rank: usize, size: usize) -> Range<usize> {
     cut(rank)..cut(rank + 1)
 }
 
-/// Bytes sent, messages and seconds spent in the exchanges of this process.
+/// Bytes sent, messages and nanoseconds spent in the exchanges of this process: in
+/// all, encoding, in the collectives (waiting for slower ranks included), decoding.
 static SENT: AtomicU64 = AtomicU64::new(0);
 static EXCHANGES: AtomicU64 = AtomicU64::new(0);
 static NANOS: AtomicU64 = AtomicU64::new(0);
+static ENCODE: AtomicU64 = AtomicU64::new(0);
+static GATHER: AtomicU64 = AtomicU64::new(0);
+static DECODE: AtomicU64 = AtomicU64::new(0);
 
 /// What the exchanges of this process have cost so far.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Traffic {
     /// Bytes this rank contributed to all-gathers.
     pub bytes_sent: u64,
-    /// All-gathers made.
+    /// All-gathers made (of the chunk sums, or in place of one per-pair array).
     pub exchanges: u64,
-    /// Wall time inside them (s), waiting for slower ranks included.
+    /// Wall time inside them (s), waiting for slower ranks included: the sum of the
+    /// three parts below.
     pub seconds: f64,
+    /// Of which writing this rank's bytes (s).
+    pub encode_seconds: f64,
+    /// Of which in the collectives (s), waiting for slower ranks included.
+    pub gather_seconds: f64,
+    /// Of which reading the other ranks' bytes into the arrays (s).
+    pub decode_seconds: f64,
 }
 
 /// The traffic of this process since it started.
 pub fn traffic() -> Traffic {
+    let s = |a: &AtomicU64| a.load(Ordering::Relaxed) as f64 * 1e-9;
     Traffic {
         bytes_sent: SENT.load(Ordering::Relaxed),
         exchanges: EXCHANGES.load(Ordering::Relaxed),
-        seconds: NANOS.load(Ordering::Relaxed) as f64 * 1e-9,
+        seconds: s(&NANOS),
+        encode_seconds: s(&ENCODE),
+        gather_seconds: s(&GATHER),
+        decode_seconds: s(&DECODE),
     }
 }
 
-/// All-gather `out` over `comm`, counted in [`traffic`].
-pub(crate) fn exchange(comm: &dyn Comm, out: &Wire) -> Vec<Vec<u8>> {
-    let t = Instant::now();
-    let all = comm.all_gather(&out.0);
-    SENT.fetch_add(out.0.len() as u64, Ordering::Relaxed);
-    EXCHANGES.fetch_add(1, Ordering::Relaxed);
-    NANOS.fetch_add(t.elapsed().as_nanos() as u64, Ordering::Relaxed);
-    all
+/// The buffers of the exchanges, kept from step to step (one sample is shared at a
+/// time: the exchanges are collective calls of every rank).
+#[derive(Debug, Default)]
+struct Scratch {
+    out: Wire,
+    all: Vec<u8>,
+    at: Vec<Range<usize>>,
 }
 
-/// The capillary part of a shared contact pass: the capillary state, each chunk's
-/// bridges, and the pairs' bridge flags, normals and distances.
-pub(crate) type WetShare<'a> = (
-    &'a mut Capillary,
-    &'a mut [ChunkBridges],
-    (&'a mut [bool], &'a mut [DVec3], &'a mut [f64]),
-);
+static SCRATCH: Mutex<Scratch> = Mutex::new(Scratch {
+    out: Wire(Vec::new()),
+    all: Vec::new(),
+    at: Vec::new(),
+});
+
+/// Bytes a [`Wire`] takes for one [`PairSums`].
+const SUMS_BYTES: usize = 13 * 8;
+
+/// A slice of pair loads as the six f64 of each, in place.
+fn load_f64s(v: &mut [PairLoad]) -> &mut [f64] {
+    const _: () = assert!(size_of::<PairLoad>() == 6 * 8 && align_of::<PairLoad>() == 8);
+    // SAFETY: `PairLoad` is `repr(C)` of two `DVec3`, each `repr(C)` of three f64 (the
+    // assertion above: no padding), and every bit pattern is a valid f64.
+    unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<f64>(), v.len() * 6) }
+}
+
+/// A slice of vectors as the three f64 of each, in place.
+fn vec3_f64s(v: &mut [DVec3]) -> &mut [f64] {
+    const _: () = assert!(size_of::<DVec3>() == 3 * 8 && align_of::<DVec3>() == 8);
+    // SAFETY: `DVec3` is `repr(C)` of three f64 (the assertion above: no padding), and
+    // every bit pattern is a valid f64.
+    unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<f64>(), v.len() * 3) }
+}
+
+/// The pair ranges of every rank's [`owned_chunks`] of the chunk bounds `bounds`.
+fn pair_parts(bounds: &[u32], size: usize) -> Vec<Range<usize>> {
+    (0..size)
+        .map(|r| {
+            let c = owned_chunks(bounds, r, size);
+            bounds[c.start] as usize..bounds[c.end] as usize
+        })
+        .collect()
+}
+
+/// Give every rank every rank's `pairs` part of `data`, `width` f64 per pair, in place
+/// ([`Comm::all_gather_parts`]), counted in [`traffic`].
+fn share_parts(comm: &dyn Comm, data: &mut [f64], pairs: &[Range<usize>], width: usize) {
+    let t = Instant::now();
+    let parts: Vec<Range<usize>> = pairs
+        .iter()
+        .map(|p| p.start * width..p.end * width)
+        .collect();
+    comm.all_gather_parts(data, &parts);
+    let t2 = Instant::now();
+    count(parts[comm.rank()].len() * 8, (t, t, t2, t2));
+}
+
+/// The capillary part of a shared contact pass: each chunk's bridges (formed and
+/// broken, sums) and the pairs' bridge flags, normals and distances.
+pub(crate) struct WetShare<'a> {
+    pub(crate) parts: &'a mut [ChunkBridges],
+    pub(crate) bridge: &'a mut [bool],
+    pub(crate) normal: &'a mut [DVec3],
+    pub(crate) dist: &'a mut [f64],
+}
 
 /// After a contact pass in which each rank evaluated its [`owned_chunks`], give every
-/// rank what every chunk wrote: its sums, and its pairs' springs `shear` and `load`
-/// (and with `wet`, the capillary state). Every rank then holds the arrays of a
-/// one-process pass.
+/// rank what every later stage reads of every chunk: its sums and its pairs' `load`,
+/// and with `wet`, its bridges formed and broken (each rank sets the bridge flags of
+/// the others' pairs from them: a flag changes exactly when its pair's bridge forms or
+/// breaks). With `springs`, the pairs' springs `shear` travel too, and with
+/// `geometry`, the bridges' normals and distances (see [`share_pairs`] for when they
+/// must). Every rank then holds the arrays of a one-process pass that it reads; the
+/// capillary caches never travel (each rank refills those it reads,
+/// `Capillary::refresh`). The per-chunk parts travel as bytes in one all-gather, the
+/// per-pair arrays in place, one all-gather each.
 pub(crate) fn share_pass(
     comm: &dyn Comm,
     bounds: &[u32],
     sums: &mut [PairSums],
     (shear, load): (&mut [DVec3], &mut [PairLoad]),
     mut wet: Option<WetShare>,
+    (springs, geometry): (bool, bool),
 ) {
+    if bounds.is_empty() {
+        return;
+    }
     let (me, size) = (comm.rank(), comm.size());
-    let own = owned_chunks(bounds, me, size);
-    let mut out = Wire::default();
-    for c in own.clone() {
-        out.sums(&sums[c]);
-        if let Some((_, parts, _)) = &wet {
-            parts[c].put(&mut out);
+    let chunks: Vec<Range<usize>> = (0..size).map(|r| owned_chunks(bounds, r, size)).collect();
+    // Dry, every rank's byte count is known: one collective.
+    let lens: Option<Vec<usize>> = wet
+        .is_none()
+        .then(|| chunks.iter().map(|c| c.len() * SUMS_BYTES).collect());
+    {
+        let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
+        let Scratch { out, all, at } = &mut *scratch;
+        let t0 = Instant::now();
+        out.0.clear();
+        for c in chunks[me].clone() {
+            out.sums(&sums[c]);
+            if let Some(w) = &wet {
+                w.parts[c].put(out);
+            }
         }
+        let t1 = Instant::now();
+        comm.all_gather_into(&out.0, lens.as_deref(), all, at);
+        let t2 = Instant::now();
+        for (rank, range) in at.iter().enumerate() {
+            if rank == me {
+                continue;
+            }
+            let mut r = Reader(&all[range.clone()]);
+            for c in chunks[rank].clone() {
+                sums[c] = r.sums();
+                if let Some(w) = &mut wet {
+                    let part = ChunkBridges::get(&mut r);
+                    for &p in part.formed() {
+                        w.bridge[p as usize] = true;
+                    }
+                    for &p in part.broken() {
+                        w.bridge[p as usize] = false;
+                    }
+                    w.parts[c] = part;
+                }
+            }
+            debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
+        }
+        count(out.0.len(), (t0, t1, t2, Instant::now()));
     }
-    let pairs = bounds[own.start] as usize..bounds[own.end] as usize;
-    for p in pairs.clone() {
-        out.vec3(shear[p]);
-        out.load(&load[p]);
+    let pairs = pair_parts(bounds, size);
+    share_parts(comm, load_f64s(load), &pairs, 6);
+    if springs {
+        share_parts(comm, vec3_f64s(shear), &pairs, 3);
     }
-    if let Some((cap, _, (bridge, normal, dist))) = &wet {
-        cap.put(pairs, (bridge, normal, dist), &mut out);
+    if let Some(w) = wet.filter(|_| geometry) {
+        share_parts(comm, vec3_f64s(w.normal), &pairs, 3);
+        share_parts(comm, w.dist, &pairs, 1);
     }
-    for (rank, bytes) in exchange(comm, &out).iter().enumerate() {
+}
+
+/// Give every rank the springs `shear` (with `geometry`, also the normals and
+/// distances) of every rank's [`owned_chunks`] of the last contact pass. The contact
+/// pass keeps them current on the rank that evaluates the pair only: they must travel
+/// before anything else reads them: a neighbour rebuild (it carries the springs over
+/// and changes which rank evaluates a pair), a fusion count, and the end of a public
+/// call (snapshots, records).
+pub(crate) fn share_pairs(
+    comm: &dyn Comm,
+    bounds: &[u32],
+    shear: Option<&mut [DVec3]>,
+    geometry: Option<(&mut [DVec3], &mut [f64])>,
+) {
+    if bounds.is_empty() {
+        return;
+    }
+    let pairs = pair_parts(bounds, comm.size());
+    if let Some(s) = shear {
+        share_parts(comm, vec3_f64s(s), &pairs, 3);
+    }
+    if let Some((n, d)) = geometry {
+        share_parts(comm, vec3_f64s(n), &pairs, 3);
+        share_parts(comm, d, &pairs, 1);
+    }
+}
+
+/// Give every rank the normals and distances of the pairs `listed` (sorted) from the
+/// rank whose [`owned_chunks`] of the last contact pass hold them: the bridges a fusion
+/// count near new bridges reads (`Capillary::read_near`), known alike on every rank.
+pub(crate) fn share_listed(
+    comm: &dyn Comm,
+    bounds: &[u32],
+    listed: &[u32],
+    (normal, dist): (&mut [DVec3], &mut [f64]),
+) {
+    if bounds.is_empty() {
+        return;
+    }
+    let (me, size) = (comm.rank(), comm.size());
+    let of = |r: &Range<usize>| {
+        let from = listed.partition_point(|&p| (p as usize) < r.start);
+        let to = listed.partition_point(|&p| (p as usize) < r.end);
+        &listed[from..to]
+    };
+    let pairs = pair_parts(bounds, size);
+    let lens: Vec<usize> = pairs.iter().map(|r| of(r).len() * 32).collect();
+    let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
+    let Scratch { out, all, at } = &mut *scratch;
+    let t0 = Instant::now();
+    out.0.clear();
+    for &p in of(&pairs[me]) {
+        out.vec3(normal[p as usize]);
+        out.f64(dist[p as usize]);
+    }
+    let t1 = Instant::now();
+    comm.all_gather_into(&out.0, Some(&lens), all, at);
+    let t2 = Instant::now();
+    for (rank, range) in at.iter().enumerate() {
         if rank == me {
             continue;
         }
-        let theirs = owned_chunks(bounds, rank, size);
-        let mut r = Reader(bytes);
-        for c in theirs.clone() {
-            sums[c] = r.sums();
-            if let Some((_, parts, _)) = &mut wet {
-                parts[c] = ChunkBridges::get(&mut r);
-            }
+        let mut r = Reader(&all[range.clone()]);
+        for &p in of(&pairs[rank]) {
+            normal[p as usize] = r.vec3();
+            dist[p as usize] = r.f64();
         }
-        let pairs = bounds[theirs.start] as usize..bounds[theirs.end] as usize;
-        for p in pairs.clone() {
-            shear[p] = r.vec3();
-            load[p] = r.load();
-        }
-        if let Some((cap, _, (bridge, normal, dist))) = &mut wet {
-            cap.get(pairs, (bridge, normal, dist), &mut r);
-        }
+        debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
     }
+    count(out.0.len(), (t0, t1, t2, Instant::now()));
+}
+
+/// Count an exchange of `bytes` from this rank, timed at the start, after encoding,
+/// after the collectives and after decoding, in [`traffic`].
+fn count(bytes: usize, (t0, t1, t2, t3): (Instant, Instant, Instant, Instant)) {
+    let ns = |a: Instant, b: Instant| (b - a).as_nanos() as u64;
+    SENT.fetch_add(bytes as u64, Ordering::Relaxed);
+    EXCHANGES.fetch_add(1, Ordering::Relaxed);
+    NANOS.fetch_add(ns(t0, t3), Ordering::Relaxed);
+    ENCODE.fetch_add(ns(t0, t1), Ordering::Relaxed);
+    GATHER.fetch_add(ns(t1, t2), Ordering::Relaxed);
+    DECODE.fetch_add(ns(t2, t3), Ordering::Relaxed);
 }
 
 /// Bytes written for an exchange: little-endian, every f64 bit for bit.
@@ -196,17 +409,10 @@ impl Wire {
     pub(crate) fn u64(&mut self, v: u64) {
         self.0.extend_from_slice(&v.to_le_bytes());
     }
-    pub(crate) fn bool(&mut self, v: bool) {
-        self.0.push(u8::from(v));
-    }
     pub(crate) fn vec3(&mut self, v: DVec3) {
         for x in v.to_array() {
             self.f64(x);
         }
-    }
-    pub(crate) fn load(&mut self, l: &PairLoad) {
-        self.vec3(l.force);
-        self.vec3(l.moment);
     }
     pub(crate) fn sums(&mut self, s: &PairSums) {
         for x in s.tensor.to_cols_array() {
@@ -241,17 +447,8 @@ impl Reader<'_> {
     pub(crate) fn u64(&mut self) -> u64 {
         u64::from_le_bytes(self.take())
     }
-    pub(crate) fn bool(&mut self) -> bool {
-        self.take::<1>()[0] != 0
-    }
     pub(crate) fn vec3(&mut self) -> DVec3 {
         DVec3::new(self.f64(), self.f64(), self.f64())
-    }
-    pub(crate) fn load(&mut self) -> PairLoad {
-        PairLoad {
-            force: self.vec3(),
-            moment: self.vec3(),
-        }
     }
     pub(crate) fn sums(&mut self) -> PairSums {
         let mut m = [0.0; 9];
@@ -313,7 +510,6 @@ mod tests {
         };
         w.sums(&sums);
         w.list(&[3, 1, 4]);
-        w.bool(true);
         let mut r = Reader(&w.0);
         let back = r.sums();
         let bits = |s: &PairSums| {
@@ -329,7 +525,34 @@ mod tests {
         };
         assert_eq!(bits(&back), bits(&sums));
         assert_eq!(r.list(), vec![3, 1, 4]);
-        assert!(r.bool());
         assert!(r.0.is_empty());
+    }
+
+    #[test]
+    fn loads_and_vectors_are_shared_as_their_f64_in_order() {
+        let mut loads = [PairLoad {
+            force: DVec3::new(-0.0, 1e-310, 3.0),
+            moment: DVec3::new(f64::INFINITY, 5.0, -6.0),
+        }; 2];
+        loads[1].moment.z = 7.0;
+        let bits: Vec<u64> = load_f64s(&mut loads).iter().map(|x| x.to_bits()).collect();
+        let want = [
+            -0.0,
+            1e-310,
+            3.0,
+            f64::INFINITY,
+            5.0,
+            -6.0,
+            -0.0,
+            1e-310,
+            3.0,
+            f64::INFINITY,
+            5.0,
+            7.0,
+        ];
+        assert_eq!(bits, want.map(f64::to_bits));
+        let mut v = [DVec3::new(1.0, 2.0, 3.0), DVec3::new(4.0, 5.0, 6.0)];
+        vec3_f64s(&mut v)[4] = -5.0;
+        assert_eq!(v[1], DVec3::new(4.0, -5.0, 6.0));
     }
 }
