@@ -52,6 +52,7 @@ pub mod snapshot;
 pub mod state;
 pub mod stress;
 pub mod timers;
+mod wire;
 
 pub use equilibrium::{Equilibrium, EquilibriumReport, Progress};
 pub use material::Material;

@@ -9,8 +9,8 @@ use rayon::prelude::*;
 
 use super::cache::{PairCache, PairTable, locate};
 use super::{Capillary, ChunkBridges};
-use crate::dist::{Reader, Wire};
 use crate::neighbours::Pairs;
+use crate::wire::{Reader, Wire};
 
 impl ChunkBridges {
     /// Write the bridges formed and broken and the stress sums of one chunk.

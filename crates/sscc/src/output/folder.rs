@@ -57,6 +57,13 @@ pub fn check_writable_file(flag: &str, path: &Path) -> Result<(), String> {
     })
 }
 
+/// Write `value` as pretty JSON to `path` (replacing it).
+pub fn write_json(path: &Path, value: &impl serde::Serialize) -> anyhow::Result<()> {
+    use anyhow::Context;
+    let text = serde_json::to_string_pretty(value)?;
+    std::fs::write(path, text + "\n").with_context(|| format!("writing {}", path.display()))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -94,11 +101,4 @@ mod tests {
         });
         assert_eq!(std::fs::read_dir(tmp.path()).unwrap().count(), 0);
     }
-}
-
-/// Write `value` as pretty JSON to `path` (replacing it).
-pub fn write_json(path: &Path, value: &impl serde::Serialize) -> anyhow::Result<()> {
-    use anyhow::Context;
-    let text = serde_json::to_string_pretty(value)?;
-    std::fs::write(path, text + "\n").with_context(|| format!("writing {}", path.display()))
 }
