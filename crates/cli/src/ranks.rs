@@ -114,6 +114,15 @@ impl dem::dist::Comm for World {
         }
     }
 
+    fn send_receive(&self, to: usize, send: &[f64], from: usize, recv: &mut [f64]) {
+        let world = Self::comm();
+        let (to, from) = (
+            world.process_at_rank(to as i32),
+            world.process_at_rank(from as i32),
+        );
+        mpi::point_to_point::send_receive_into(send, &to, recv, &from);
+    }
+
     fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>> {
         let world = Self::comm();
         let len = mine.len() as u64;

@@ -25,6 +25,7 @@ use glam::DVec3;
 
 use crate::capillary::ChunkBridges;
 use crate::contact::PairLoad;
+use crate::par::CHUNK;
 use crate::stress::PairSums;
 use crate::wire::{Reader, Wire};
 
@@ -75,6 +76,17 @@ pub trait Comm: Send + Sync {
                     *x = f64::from_le_bytes(b.try_into().expect("chunks of 8 bytes"));
                 }
             }
+        }
+    }
+    /// Send `send` to rank `to` and receive `recv.len()` values from rank `from` into
+    /// `recv` (a collective round: every rank calls it once, the `to` of each rank being
+    /// a rank whose `from` it is, with matching lengths).
+    fn send_receive(&self, to: usize, send: &[f64], from: usize, recv: &mut [f64]) {
+        let _ = to;
+        let mine: Vec<u8> = send.iter().flat_map(|x| x.to_le_bytes()).collect();
+        let all = self.all_gather(&mine);
+        for (x, b) in recv.iter_mut().zip(all[from].chunks_exact(8)) {
+            *x = f64::from_le_bytes(b.try_into().expect("chunks of 8 bytes"));
         }
     }
 }
@@ -244,9 +256,10 @@ pub(crate) struct WetShare<'a> {
 /// rank what every later stage reads of every chunk: its sums and its pairs' `load`,
 /// and with `wet`, its bridges formed and broken (each rank sets the bridge flags of
 /// the others' pairs from them: a flag changes exactly when its pair's bridge forms or
-/// breaks). With `springs`, the pairs' springs `shear` travel too, and with
-/// `geometry`, the bridges' normals and distances (see [`share_pairs`] for when they
-/// must). Every rank then holds the arrays of a one-process pass that it reads; the
+/// breaks). Every pair's `load` travels only with `loads` (else [`share_cross`] gives a
+/// rank the loads its spheres need); with `springs`, the pairs' springs `shear` travel
+/// too, and with `geometry`, the bridges' normals and distances (see [`share_pairs`]
+/// for when they must). Every rank then holds the arrays of a one-process pass that it reads; the
 /// capillary caches never travel (each rank refills those it reads,
 /// `Capillary::refresh`). The per-chunk parts travel as bytes in one all-gather, the
 /// per-pair arrays in place, one all-gather each.
@@ -256,7 +269,7 @@ pub(crate) fn share_pass(
     sums: &mut [PairSums],
     (shear, load): (&mut [DVec3], &mut [PairLoad]),
     mut wet: Option<WetShare>,
-    (springs, geometry): (bool, bool),
+    (springs, geometry, loads): (bool, bool, bool),
 ) {
     if bounds.is_empty() {
         return;
@@ -304,7 +317,9 @@ pub(crate) fn share_pass(
         count(out.0.len(), (t0, t1, t2, Instant::now()));
     }
     let pairs = pair_parts(bounds, size);
-    share_parts(comm, load_f64s(load), &pairs, 6);
+    if loads {
+        share_parts(comm, load_f64s(load), &pairs, 6);
+    }
     if springs {
         share_parts(comm, vec3_f64s(shear), &pairs, 3);
     }
@@ -394,6 +409,152 @@ fn count(bytes: usize, (t0, t1, t2, t3): (Instant, Instant, Instant, Instant)) {
     ENCODE.fetch_add(ns(t0, t1), Ordering::Relaxed);
     GATHER.fetch_add(ns(t1, t2), Ordering::Relaxed);
     DECODE.fetch_add(ns(t2, t3), Ordering::Relaxed);
+}
+
+/// Who advances which spheres in a sample shared over ranks, and which pair loads
+/// must travel for it: each rank integrates its own chunks of [`CHUNK`] spheres (cut
+/// where its [`owned_chunks`] of pairs start, so that it evaluates most of the pairs of
+/// its spheres itself) and receives the loads of the other pairs of its spheres from the
+/// ranks that evaluated them. Fixed between neighbour builds.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Ownership {
+    /// The neighbour build, pair count and rank count it was made for.
+    key: (u64, usize, usize),
+    /// Each rank's chunks of spheres.
+    chunks: Vec<Range<usize>>,
+    /// Each rank's spheres.
+    spheres: Vec<Range<usize>>,
+    /// The pairs this rank evaluates whose loads each rank needs (ascending).
+    send: Vec<Vec<u32>>,
+    /// The pairs each rank evaluates whose loads this rank needs (ascending).
+    recv: Vec<Vec<u32>>,
+}
+
+impl Ownership {
+    /// The ownership of a list of pairs `(i, j)` with chunk bounds `bounds` over `n`
+    /// spheres, for this rank of `comm`, at neighbour build `build`; `None` to keep
+    /// `old` when it was made for the same build.
+    pub(crate) fn of(
+        old: Option<Ownership>,
+        comm: &dyn Comm,
+        (i, j, bounds): (&[u32], &[u32], &[u32]),
+        n: usize,
+        build: u64,
+    ) -> Ownership {
+        let (me, size) = (comm.rank(), comm.size());
+        let key = (build, i.len(), size);
+        if let Some(o) = old.filter(|o| o.key == key) {
+            return o;
+        }
+        let n_chunks = n.div_ceil(CHUNK);
+        let pairs = if bounds.is_empty() {
+            vec![0..0; size]
+        } else {
+            pair_parts(bounds, size)
+        };
+        // Rank r's spheres start at the chunk of spheres holding the first i of its pairs.
+        let cut = |r: usize| {
+            if r == 0 {
+                return 0;
+            }
+            if r >= size {
+                return n_chunks;
+            }
+            let first = i.get(pairs[r].start).map_or(n, |&s| s as usize);
+            first.div_ceil(CHUNK).min(n_chunks)
+        };
+        let chunks: Vec<Range<usize>> = (0..size).map(|r| cut(r)..cut(r + 1).max(cut(r))).collect();
+        let spheres: Vec<Range<usize>> = chunks
+            .iter()
+            .map(|c| (c.start * CHUNK).min(n)..(c.end * CHUNK).min(n))
+            .collect();
+        let owner = |s: u32| {
+            let c = s as usize / CHUNK;
+            chunks.partition_point(|r| r.end <= c).min(size - 1)
+        };
+        let mut send = vec![Vec::new(); size];
+        let mut recv = vec![Vec::new(); size];
+        for (rank, range) in pairs.iter().enumerate() {
+            for p in range.clone() {
+                let (a, b) = (owner(i[p]), owner(j[p]));
+                if rank == me {
+                    for q in [a, b] {
+                        if q != me && send[q].last() != Some(&(p as u32)) {
+                            send[q].push(p as u32);
+                        }
+                    }
+                } else if a == me || b == me {
+                    recv[rank].push(p as u32);
+                }
+            }
+        }
+        Ownership {
+            key,
+            chunks,
+            spheres,
+            send,
+            recv,
+        }
+    }
+
+    /// The chunks of spheres this rank integrates, `(first, end)`.
+    pub(crate) fn own_chunks(&self, comm: &dyn Comm) -> (usize, usize) {
+        let c = &self.chunks[comm.rank()];
+        (c.start, c.end)
+    }
+}
+
+/// Give this rank the loads of the other ranks' pairs that touch its spheres
+/// ([`Ownership`]), one send-receive round per other rank, counted in [`traffic`].
+pub(crate) fn share_cross(comm: &dyn Comm, own: &Ownership, load: &mut [PairLoad]) {
+    let (me, size) = (comm.rank(), comm.size());
+    let t0 = Instant::now();
+    let mut sent = 0;
+    for k in 1..size {
+        let (to, from) = ((me + k) % size, (me + size - k) % size);
+        // One value more than the loads: no message is empty.
+        let mut out = Vec::with_capacity(own.send[to].len() * 6 + 1);
+        for &p in &own.send[to] {
+            let l = load[p as usize];
+            out.extend(l.force.to_array());
+            out.extend(l.moment.to_array());
+        }
+        out.push(0.0);
+        let mut back = vec![0.0; own.recv[from].len() * 6 + 1];
+        comm.send_receive(to, &out, from, &mut back);
+        for (&p, v) in own.recv[from].iter().zip(back.chunks_exact(6)) {
+            load[p as usize] = PairLoad {
+                force: DVec3::new(v[0], v[1], v[2]),
+                moment: DVec3::new(v[3], v[4], v[5]),
+            };
+        }
+        sent += out.len() * 8;
+    }
+    let t1 = Instant::now();
+    count(sent, (t0, t0, t1, t1));
+}
+
+/// Give every rank every rank's integrated spheres ([`Ownership`]): positions,
+/// velocities, angular velocities and resultant forces, in place; returns the two
+/// largest squared displacements over all ranks from this rank's `top`.
+pub(crate) fn share_motion(
+    comm: &dyn Comm,
+    own: &Ownership,
+    motion: [&mut [DVec3]; 4],
+    top: [f64; 2],
+) -> [f64; 2] {
+    let parts: Vec<Range<usize>> = own.spheres.iter().map(|s| s.start * 3..s.end * 3).collect();
+    for v in motion {
+        let t = Instant::now();
+        comm.all_gather_parts(vec3_f64s(v), &parts);
+        let t2 = Instant::now();
+        count(parts[comm.rank()].len() * 8, (t, t, t2, t2));
+    }
+    let mine: Vec<u8> = top.iter().flat_map(|x| x.to_le_bytes()).collect();
+    comm.all_gather(&mine).iter().fold([0.0; 2], |t, b| {
+        let v = |k: usize| f64::from_le_bytes(b[k * 8..k * 8 + 8].try_into().expect("8 bytes"));
+        crate::integrator::largest_two(crate::integrator::largest_two(t, v(0)), v(1))
+    })
 }
 
 #[cfg(test)]

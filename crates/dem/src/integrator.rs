@@ -36,6 +36,9 @@ pub struct StepInput<'a> {
     pub reference: &'a [DVec3],
     /// Cell size at the last neighbour-list build.
     pub reference_size: DVec3,
+    /// The chunks of [`CHUNK`] spheres to advance, `first..end` (a sample shared over
+    /// ranks advances its own; the others are left as they are); `None`: all.
+    pub owned: Option<(usize, usize)>,
 }
 
 /// Advance spheres and cell by one leapfrog step: v(t+dt/2) = v(t−dt/2) + dt·F̃/m,
@@ -74,6 +77,11 @@ fn advance(state: &mut State, cell: &mut Cell, input: &StepInput, avx2: Option<A
     )
         .into_par_iter()
         .enumerate()
+        .filter(|(c, _)| {
+            input
+                .owned
+                .is_none_or(|(first, end)| (first..end).contains(c))
+        })
         .map(|(c, (pos, vel, angvel, force))| {
             let range = c * CHUNK..c * CHUNK + pos.len();
             // Equal-length chunk slices: indexing them by k needs no bounds checks.
@@ -287,7 +295,7 @@ impl<'a> Loads<'a> {
 
 /// The two largest of `top` (largest first) and `v`.
 #[inline]
-fn largest_two(top: [f64; 2], v: f64) -> [f64; 2] {
+pub(crate) fn largest_two(top: [f64; 2], v: f64) -> [f64; 2] {
     if v > top[0] {
         [v, top[0]]
     } else {
@@ -371,6 +379,7 @@ mod tests {
             pair_load: &load,
             reference: &reference,
             reference_size: DVec3::splat(0.99e-2),
+            owned: None,
         };
         let bits = |s: &State, c: &Cell, top: [f64; 2]| {
             let v3 = |v: &[DVec3]| {

@@ -128,6 +128,8 @@ pub struct Simulation {
     pub(crate) stress: StressReport,
     pub(crate) steps: u64,
     pub(crate) capillary: Option<Capillary>,
+    /// Which spheres this rank advances in a sample shared over ranks (`dist`).
+    pub(crate) owner: Option<dist::Ownership>,
 }
 
 pub(crate) fn check_material(m: &Material) -> Result<(), SimError> {
@@ -214,6 +216,7 @@ impl Simulation {
             stress: StressReport::default(),
             steps: 0,
             capillary: None,
+            owner: None,
         };
         sim.dt = sim.critical_time_step() * params.dt_safety;
         Ok(sim)
@@ -253,6 +256,7 @@ impl Simulation {
             &mut self.servo_integral,
         );
         let t = self.timers.lap(Stage::Cell, t);
+        let comm = dist::sample_comm();
         let (reference, reference_size) = self.neighbours.reference();
         let input = StepInput {
             dt: self.dt,
@@ -261,8 +265,23 @@ impl Simulation {
             pair_load: &self.buf.load,
             reference,
             reference_size,
+            // A sample shared over ranks: each advances its own spheres, then all exchange.
+            owned: comm
+                .as_ref()
+                .zip(self.owner.as_ref())
+                .map(|(c, o)| o.own_chunks(&**c)),
         };
-        let max2 = integrator::step(&mut self.state, &mut self.cell, &input);
+        let mut max2 = integrator::step(&mut self.state, &mut self.cell, &input);
+        if let (Some(c), Some(o)) = (&comm, &self.owner) {
+            let s = &mut self.state;
+            let motion = [
+                &mut s.pos[..],
+                &mut s.vel[..],
+                &mut s.angvel[..],
+                &mut s.force[..],
+            ];
+            max2 = dist::share_motion(&**c, o, motion, max2);
+        }
         self.neighbours.set_max_displacement2(max2);
         self.timers.lap(Stage::Integration, t);
         self.timers.steps += 1;
@@ -330,6 +349,16 @@ impl Simulation {
             }
         }
         self.buf.resize(self.pairs.len(), self.capillary.is_some());
+        if let Some(c) = &comm {
+            let list = (
+                &self.pairs.i[..],
+                &self.pairs.j[..],
+                &self.pairs.chunk_start[..],
+            );
+            let (n, build) = (self.state.len(), self.neighbours.rebuilds());
+            self.owner = Some(dist::Ownership::of(self.owner.take(), &**c, list, n, build));
+        }
+        let owner = self.owner.as_ref();
         let t = self.timers.lap(Stage::Neighbours, t);
         let list = (
             &self.pairs.i[..],
@@ -358,8 +387,11 @@ impl Simulation {
                         &mut sums,
                         (shear, load),
                         None,
-                        (complete, false),
+                        (complete, false, complete),
                     );
+                    if let Some(o) = owner.filter(|_| !complete) {
+                        dist::share_cross(&**c, o, load);
+                    }
                 }
                 self.contact_sums = PairSums::total(&sums);
                 self.capillary_sums = PairSums::default();
@@ -400,7 +432,7 @@ impl Simulation {
                         normal: &mut buf.normal[..],
                         dist: &mut buf.dist[..],
                     };
-                    let what = (complete, geometry);
+                    let what = (complete, geometry, complete);
                     dist::share_pass(
                         &**c,
                         list.3,
@@ -409,6 +441,9 @@ impl Simulation {
                         Some(wet),
                         what,
                     );
+                    if let Some(o) = owner.filter(|_| !complete) {
+                        dist::share_cross(&**c, o, &mut buf.load);
+                    }
                     let at = |c: usize| list.3.get(c).map_or(0, |&b| b as usize);
                     let evaluated = at(owned.start)..at(owned.end);
                     if geometry {

@@ -222,6 +222,7 @@ impl Simulation {
             stress: StressReport::default(),
             steps: snapshot.steps,
             capillary,
+            owner: None,
         })
     }
 }
