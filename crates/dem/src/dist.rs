@@ -561,6 +561,68 @@ pub(crate) fn share_motion(
 mod tests {
     use super::*;
 
+    /// A rank of `size` that only says who it is (no exchange).
+    struct Place(usize, usize);
+
+    impl Comm for Place {
+        fn rank(&self) -> usize {
+            self.0
+        }
+        fn size(&self) -> usize {
+            self.1
+        }
+        fn all_gather(&self, _: &[u8]) -> Vec<Vec<u8>> {
+            unreachable!("Ownership::of exchanges nothing")
+        }
+    }
+
+    #[test]
+    fn each_rank_gets_every_load_of_its_spheres_from_the_rank_that_evaluates_it() {
+        // 5,000 spheres, each paired with a few later ones (i < j, sorted by i), in
+        // chunks of CHUNK pairs.
+        let n = 5000u32;
+        let (mut i, mut j) = (Vec::new(), Vec::new());
+        for a in 0..n {
+            for d in [1, 7, 1500] {
+                if a + d < n && (a * 31 + d) % 3 != 0 {
+                    i.push(a);
+                    j.push(a + d);
+                }
+            }
+        }
+        let bounds = crate::par::fixed_bounds(i.len());
+        for size in 1..=4 {
+            let own: Vec<Ownership> = (0..size)
+                .map(|r| Ownership::of(None, &Place(r, size), (&i, &j, &bounds), n as usize, 1))
+                .collect();
+            // The spheres are cut once, in order, in whole chunks.
+            let spheres = &own[0].spheres;
+            assert_eq!(spheres[0].start, 0);
+            assert_eq!(spheres[size - 1].end, n as usize);
+            assert!(spheres.windows(2).all(|w| w[0].end == w[1].start));
+            assert!(spheres.iter().all(|s| s.start % CHUNK == 0));
+            let pairs = pair_parts(&bounds, size);
+            for r in 0..size {
+                // What r receives from q is what q sends to r.
+                for q in (0..size).filter(|&q| q != r) {
+                    assert_eq!(own[r].recv[q], own[q].send[r], "size {size}, {q} → {r}");
+                }
+                // Every pair on a sphere of r is evaluated by r or received by it.
+                for p in 0..i.len() {
+                    let mine = |s: u32| spheres[r].contains(&(s as usize));
+                    if mine(i[p]) || mine(j[p]) {
+                        let here = pairs[r].contains(&p)
+                            || own[r]
+                                .recv
+                                .iter()
+                                .any(|l| l.binary_search(&(p as u32)).is_ok());
+                        assert!(here, "size {size}: pair {p} missing on rank {r}");
+                    }
+                }
+            }
+        }
+    }
+
     #[test]
     fn owned_chunks_cover_the_chunks_once_in_order_by_pairs() {
         // Chunks of 0, 1000, 10, 1000 and 990 pairs.
