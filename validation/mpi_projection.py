@@ -4,17 +4,21 @@ the replicated version as built and the halo decomposition as designed, from a c
 model calibrated on measured per-step costs.
 
     python3 validation/mpi_projection.py --t1 1.0e-7 --pair-fraction 0.6 \
-        --beta 5e9 --latency 5e-6 [--pairs 4.07] [--bytes-per-pair 48]
+        --integration-fraction 0.26 --beta 5e9 --latency 5e-6 [--pairs 4.07] \
+        [--bytes-per-pair 48]
 
 --t1: one process's wall time per particle-step (s) at a large sample (from `sscc
-bench`); --pair-fraction: the share of the contact stage in a step; --beta: bytes/s of
-the exchange per rank; --latency: seconds per message (or per collective stage);
---encode: seconds per byte to encode or decode the replicated exchange (0: the loads
-are gathered in place). Replicated (every rank holds the sample and receives every
-pair's load each step, in a ring of P − 1 messages, plus one all-gather of the chunk
+bench`); --pair-fraction f: the share of the contact stage in a step;
+--integration-fraction g: the share of the integration; --beta: bytes/s of the
+exchange per rank; --latency: seconds per message (or per collective stage).
+Replicated (every rank holds the sample, evaluates 1/P of the pairs and advances 1/P
+of the spheres; it receives the loads of the other ranks' pairs on its spheres, a
+fraction h(P) of its pairs, in P − 1 send-receive rounds, and every rank's advanced
+spheres, 96 B each, in four rings of P − 1 messages, plus one all-gather of the chunk
 sums):
 
-    t(P) = N·t1·(f/P + 1 − f) + N·p·b·(P−1)/P/β + 2·c·N·p·b/P + L·(P − 1 + 2·⌈log2 P⌉)
+    t(P) = N·t1·((f + g)/P + 1 − f − g) + 96·N·(P−1)/P/β + h(P)·N·p·b/P/β
+           + L·(5·(P − 1) + 2·⌈log2 P⌉)
 
 Halo (spheres partitioned, 72 B per halo sphere per step to ≤ 26 neighbours, one
 all-reduce of the servo sums):
@@ -34,10 +38,11 @@ def halo_fraction(n, p, volume=0.838, width=1.35, shape=1.2):
 
 
 def replicated(n, p, a):
-    t = n * a.t1 * (a.pair_fraction / p + 1 - a.pair_fraction)
-    t += n * a.pairs * a.bytes_per_pair * (p - 1) / p / a.beta
-    t += 2 * a.encode * n * a.pairs * a.bytes_per_pair / p
-    return t + a.latency * (p - 1 + 2 * math.ceil(math.log2(p)))
+    split = a.pair_fraction + a.integration_fraction
+    t = n * a.t1 * (split / p + 1 - split)
+    t += 96 * n * (p - 1) / p / a.beta
+    t += min(1.0, halo_fraction(n, p)) * n * a.pairs * a.bytes_per_pair / p / a.beta
+    return t + a.latency * (5 * (p - 1) + 2 * math.ceil(math.log2(p)))
 
 
 def halo(n, p, a):
@@ -51,11 +56,11 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--t1", type=float, required=True)
     ap.add_argument("--pair-fraction", type=float, default=0.6)
+    ap.add_argument("--integration-fraction", type=float, default=0.26)
     ap.add_argument("--beta", type=float, required=True)
     ap.add_argument("--latency", type=float, required=True)
     ap.add_argument("--pairs", type=float, default=4.07)
     ap.add_argument("--bytes-per-pair", type=float, default=48.0)
-    ap.add_argument("--encode", type=float, default=0.0, help="s per byte encoded or decoded")
     a = ap.parse_args()
     ranks = [2, 16, 64, 256, 512]
     print("| spheres | model | " + " | ".join(f"P = {p}" for p in ranks) + " |")
