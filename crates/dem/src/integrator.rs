@@ -36,7 +36,7 @@ pub struct StepInput<'a> {
     pub reference: &'a [DVec3],
     /// Cell size at the last neighbour-list build.
     pub reference_size: DVec3,
-    /// The chunks of [`CHUNK`] spheres to advance, `first..end` (a sample shared over
+    /// The chunks of 1,024 spheres (`CHUNK`) to advance, `first..end` (a sample shared over
     /// ranks advances its own; the others are left as they are); `None`: all.
     pub owned: Option<(usize, usize)>,
 }
