@@ -534,13 +534,14 @@ pub(crate) fn share_cross(comm: &dyn Comm, own: &Ownership, load: &mut [PairLoad
     count(sent, (t0, t0, t1, t1));
 }
 
-/// Give every rank every rank's integrated spheres ([`Ownership`]): positions,
-/// velocities, angular velocities and resultant forces, in place; returns the two
-/// largest squared displacements over all ranks from this rank's `top`.
+/// Give every rank every rank's integrated spheres ([`Ownership`]) in place: each of
+/// `motion` (positions, velocities, angular velocities; the resultant forces, read only
+/// between calls, at the end of one); returns the two largest squared displacements
+/// over all ranks from this rank's `top`.
 pub(crate) fn share_motion(
     comm: &dyn Comm,
     own: &Ownership,
-    motion: [&mut [DVec3]; 4],
+    motion: Vec<&mut [DVec3]>,
     top: [f64; 2],
 ) -> [f64; 2] {
     let parts: Vec<Range<usize>> = own.spheres.iter().map(|s| s.start * 3..s.end * 3).collect();

@@ -274,12 +274,11 @@ impl Simulation {
         let mut max2 = integrator::step(&mut self.state, &mut self.cell, &input);
         if let (Some(c), Some(o)) = (&comm, &self.owner) {
             let s = &mut self.state;
-            let motion = [
-                &mut s.pos[..],
-                &mut s.vel[..],
-                &mut s.angvel[..],
-                &mut s.force[..],
-            ];
+            let mut motion = vec![&mut s.pos[..], &mut s.vel[..], &mut s.angvel[..]];
+            // The resultants are read between calls only (the unbalanced force, snapshots).
+            if complete {
+                motion.push(&mut s.force[..]);
+            }
             max2 = dist::share_motion(&**c, o, motion, max2);
         }
         self.neighbours.set_max_displacement2(max2);
