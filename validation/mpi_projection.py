@@ -14,11 +14,11 @@ exchange per rank; --latency: seconds per message (or per collective stage).
 Replicated (every rank holds the sample, evaluates 1/P of the pairs and advances 1/P
 of the spheres; it receives the loads of the other ranks' pairs on its spheres, a
 fraction h(P) of its pairs, in P − 1 send-receive rounds, and every rank's advanced
-spheres, 96 B each, in four rings of P − 1 messages, plus one all-gather of the chunk
+spheres, 72 B each, in three rings of P − 1 messages, plus one all-gather of the chunk
 sums):
 
-    t(P) = N·t1·((f + g)/P + 1 − f − g) + 96·N·(P−1)/P/β + h(P)·N·p·b/P/β
-           + L·(5·(P − 1) + 2·⌈log2 P⌉)
+    t(P) = N·t1·((f + g)/P + 1 − f − g) + 72·N·(P−1)/P/β + h(P)·N·p·b/P/β
+           + L·(4·(P − 1) + 2·⌈log2 P⌉)
 
 Halo (spheres partitioned, 72 B per halo sphere per step to ≤ 26 neighbours, one
 all-reduce of the servo sums):
@@ -40,9 +40,9 @@ def halo_fraction(n, p, volume=0.838, width=1.35, shape=1.2):
 def replicated(n, p, a):
     split = a.pair_fraction + a.integration_fraction
     t = n * a.t1 * (split / p + 1 - split)
-    t += 96 * n * (p - 1) / p / a.beta
+    t += 72 * n * (p - 1) / p / a.beta
     t += min(1.0, halo_fraction(n, p)) * n * a.pairs * a.bytes_per_pair / p / a.beta
-    return t + a.latency * (5 * (p - 1) + 2 * math.ceil(math.log2(p)))
+    return t + a.latency * (4 * (p - 1) + 2 * math.ceil(math.log2(p)))
 
 
 def halo(n, p, a):
