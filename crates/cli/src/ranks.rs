@@ -124,42 +124,9 @@ impl dem::dist::Comm for World {
     }
 
     fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>> {
-        let world = Self::comm();
-        let len = mine.len() as u64;
-        let mut lens = vec![0u64; world.size() as usize];
-        world.all_gather_into(&len, &mut lens[..]);
-        // Each rank sends at least one byte: the address of an empty slice of bytes is 1,
-        // which MPI reads as MPI_IN_PLACE.
-        let mine = if mine.is_empty() { &[0u8][..] } else { mine };
-        let counts: Vec<i32> = lens
-            .iter()
-            .map(|&l| {
-                i32::try_from(l.max(1)).expect("an exchange of more than 2 GiB from one rank")
-            })
-            .collect();
-        let displs: Vec<i32> = counts
-            .iter()
-            .scan(0, |at, &c| {
-                let d = *at;
-                *at += c;
-                Some(d)
-            })
-            .collect();
-        let mut all = vec![0u8; counts.iter().map(|&c| c as usize).sum()];
-        {
-            let mut part = PartitionMut::new(&mut all[..], &counts[..], &displs[..]);
-            world.all_gather_varcount_into(mine, &mut part);
-        }
-        let mut rest = &all[..];
-        counts
-            .iter()
-            .zip(&lens)
-            .map(|(&c, &len)| {
-                let (head, tail) = rest.split_at(c as usize);
-                rest = tail;
-                head[..len as usize].to_vec()
-            })
-            .collect()
+        let (mut all, mut at) = (Vec::new(), Vec::new());
+        self.all_gather_into(mine, None, &mut all, &mut at);
+        at.into_iter().map(|r| all[r].to_vec()).collect()
     }
 }
 
