@@ -122,12 +122,6 @@ impl dem::dist::Comm for World {
         );
         mpi::point_to_point::send_receive_into(send, &to, recv, &from);
     }
-
-    fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>> {
-        let (mut all, mut at) = (Vec::new(), Vec::new());
-        self.all_gather_into(mine, None, &mut all, &mut at);
-        at.into_iter().map(|r| all[r].to_vec()).collect()
-    }
 }
 
 /// The tag of the messages the ranks post to the first while their jobs run.

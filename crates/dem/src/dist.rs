@@ -1,15 +1,17 @@
 //! One sample over several processes (MPI ranks): the contact pass split by pair
-//! chunks, the rest of the step replicated (docs/distributed.md, "How it works").
+//! chunks, the integration by spheres, the rest of the step replicated
+//! (docs/distributed.md, "How it works").
 //!
-//! Every rank holds the whole sample and runs the whole step but the contact pass,
-//! which each rank runs on its own contiguous range of pair chunks
-//! ([`owned_chunks`]). The ranks then exchange what the later stages read of what
-//! their chunks wrote: every step the per-chunk sums, the bridges formed and broken and
-//! the pair loads (`share_pass`); the springs, the bridges' normals and distances only
-//! in the steps that read them (`share_pairs`, `share_listed`); the capillary caches
-//! never (each rank refills those it reads). Each rank then holds exactly the arrays
-//! one process would have computed wherever they are read, and all of them between two
-//! calls of `Simulation::run`. The per-chunk sums are added in chunk order as in one
+//! Every rank holds the whole sample. Each runs the contact pass on its own contiguous
+//! range of pair chunks ([`owned_chunks`]) and advances its own spheres
+//! (`Ownership`). The ranks exchange what the later stages read: every step the
+//! per-chunk sums and the bridges formed and broken (`share_pass`), the loads of the
+//! pairs on another rank's spheres (`share_cross`) and the advanced spheres
+//! (`share_motion`); the springs, the bridges' normals and distances only in the steps
+//! that read them (`share_pairs`, `share_listed`); the capillary caches never (each rank
+//! refills those it reads). Each rank then holds exactly the arrays one process would
+//! have computed wherever they are read, and all of them between two calls of
+//! `Simulation::run`. The per-chunk sums are added in chunk order as in one
 //! process: the numbers are those of the one-process run, bit for bit, whatever the
 //! rank count.
 //!
@@ -35,59 +37,31 @@ pub trait Comm: Send + Sync {
     fn rank(&self) -> usize;
     /// Number of ranks.
     fn size(&self) -> usize;
-    /// Every rank's `mine`, in rank order (a collective call: every rank makes it).
-    fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>>;
     /// Every rank's `mine`, in rank order, into one buffer `all`: rank r's bytes are
-    /// `all[at[r].clone()]` (a collective call). With `lens`, every rank's byte count,
-    /// known alike on every rank, no count is exchanged first. `all` and `at` are
-    /// overwritten; their memory is kept from call to call.
+    /// `all[at[r].clone()]` (a collective call: every rank makes it). With `lens`, every
+    /// rank's byte count, known alike on every rank, no count is exchanged first. `all`
+    /// and `at` are overwritten; their memory is kept from call to call.
     fn all_gather_into(
         &self,
         mine: &[u8],
         lens: Option<&[usize]>,
         all: &mut Vec<u8>,
         at: &mut Vec<Range<usize>>,
-    ) {
-        let _ = lens;
-        all.clear();
-        at.clear();
-        for part in self.all_gather(mine) {
-            let start = all.len();
-            all.extend_from_slice(&part);
-            at.push(start..all.len());
-        }
-    }
+    );
     /// Every rank's part of `data` to every rank, in place (a collective call): rank r
     /// holds its own part `data[parts[r].clone()]` (the parts are disjoint and the same
     /// on every rank); on return every rank holds every rank's part, bit for bit, and
     /// the rest of `data` as it was.
-    fn all_gather_parts(&self, data: &mut [f64], parts: &[Range<usize>]) {
-        let me = self.rank();
-        let mine: Vec<u8> = data[parts[me].clone()]
-            .iter()
-            .flat_map(|x| x.to_le_bytes())
-            .collect();
-        for (rank, bytes) in self.all_gather(&mine).iter().enumerate() {
-            if rank != me {
-                for (x, b) in data[parts[rank].clone()]
-                    .iter_mut()
-                    .zip(bytes.chunks_exact(8))
-                {
-                    *x = f64::from_le_bytes(b.try_into().expect("chunks of 8 bytes"));
-                }
-            }
-        }
-    }
+    fn all_gather_parts(&self, data: &mut [f64], parts: &[Range<usize>]);
     /// Send `send` to rank `to` and receive `recv.len()` values from rank `from` into
     /// `recv` (a collective round: every rank calls it once, the `to` of each rank being
     /// a rank whose `from` it is, with matching lengths).
-    fn send_receive(&self, to: usize, send: &[f64], from: usize, recv: &mut [f64]) {
-        let _ = to;
-        let mine: Vec<u8> = send.iter().flat_map(|x| x.to_le_bytes()).collect();
-        let all = self.all_gather(&mine);
-        for (x, b) in recv.iter_mut().zip(all[from].chunks_exact(8)) {
-            *x = f64::from_le_bytes(b.try_into().expect("chunks of 8 bytes"));
-        }
+    fn send_receive(&self, to: usize, send: &[f64], from: usize, recv: &mut [f64]);
+    /// Every rank's `mine`, in rank order (a collective call: every rank makes it).
+    fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>> {
+        let (mut all, mut at) = (Vec::new(), Vec::new());
+        self.all_gather_into(mine, None, &mut all, &mut at);
+        at.into_iter().map(|r| all[r].to_vec()).collect()
     }
 }
 
@@ -256,20 +230,21 @@ pub(crate) struct WetShare<'a> {
 /// rank what every later stage reads of every chunk: its sums and its pairs' `load`,
 /// and with `wet`, its bridges formed and broken (each rank sets the bridge flags of
 /// the others' pairs from them: a flag changes exactly when its pair's bridge forms or
-/// breaks). Every pair's `load` travels only with `loads` (else [`share_cross`] gives a
-/// rank the loads its spheres need); with `springs`, the pairs' springs `shear` travel
-/// too, and with `geometry`, the bridges' normals and distances (see [`share_pairs`]
-/// for when they must). Every rank then holds the arrays of a one-process pass that it reads; the
-/// capillary caches never travel (each rank refills those it reads,
-/// `Capillary::refresh`). The per-chunk parts travel as bytes in one all-gather, the
-/// per-pair arrays in place, one all-gather each.
+/// breaks). With `cross`, each rank gets only the loads its spheres need
+/// ([`share_cross`]); without, every pair's `load` travels. With `springs`, the pairs'
+/// springs `shear` travel too, and with `geometry`, the bridges' normals and distances
+/// (see [`share_pairs`] for when they must). Every rank then holds the arrays of a
+/// one-process pass that it reads; the capillary caches never travel (each rank
+/// refills those it reads, `Capillary::refresh`). The per-chunk parts travel as bytes
+/// in one all-gather, the per-pair arrays in place.
 pub(crate) fn share_pass(
     comm: &dyn Comm,
     bounds: &[u32],
     sums: &mut [PairSums],
     (shear, load): (&mut [DVec3], &mut [PairLoad]),
     mut wet: Option<WetShare>,
-    (springs, geometry, loads): (bool, bool, bool),
+    cross: Option<&Ownership>,
+    (springs, geometry): (bool, bool),
 ) {
     if bounds.is_empty() {
         return;
@@ -316,17 +291,13 @@ pub(crate) fn share_pass(
         }
         count(out.0.len(), (t0, t1, t2, Instant::now()));
     }
-    let pairs = pair_parts(bounds, size);
-    if loads {
-        share_parts(comm, load_f64s(load), &pairs, 6);
+    match cross {
+        Some(own) => share_cross(comm, own, load),
+        None => share_parts(comm, load_f64s(load), &pair_parts(bounds, size), 6),
     }
-    if springs {
-        share_parts(comm, vec3_f64s(shear), &pairs, 3);
-    }
-    if let Some(w) = wet.filter(|_| geometry) {
-        share_parts(comm, vec3_f64s(w.normal), &pairs, 3);
-        share_parts(comm, w.dist, &pairs, 1);
-    }
+    let shear = springs.then_some(shear);
+    let geometry = wet.filter(|_| geometry).map(|w| (w.normal, w.dist));
+    share_pairs(comm, bounds, shear, geometry);
 }
 
 /// Give every rank the springs `shear` (with `geometry`, also the normals and
@@ -572,7 +543,19 @@ mod tests {
         fn size(&self) -> usize {
             self.1
         }
-        fn all_gather(&self, _: &[u8]) -> Vec<Vec<u8>> {
+        fn all_gather_into(
+            &self,
+            _: &[u8],
+            _: Option<&[usize]>,
+            _: &mut Vec<u8>,
+            _: &mut Vec<Range<usize>>,
+        ) {
+            unreachable!("Ownership::of exchanges nothing")
+        }
+        fn all_gather_parts(&self, _: &mut [f64], _: &[Range<usize>]) {
+            unreachable!("Ownership::of exchanges nothing")
+        }
+        fn send_receive(&self, _: usize, _: &[f64], _: usize, _: &mut [f64]) {
             unreachable!("Ownership::of exchanges nothing")
         }
     }

@@ -299,12 +299,12 @@ impl Simulation {
     /// asked; returns the time stamp after them.
     ///
     /// A sample shared over ranks (`dist`) has every rank evaluate its own chunks of
-    /// pairs and then exchange what every later stage reads: the loads, the sums and
-    /// the bridges formed and broken every step; the normals and distances of the
+    /// pairs and then exchange what every later stage reads: the sums, the bridges
+    /// formed and broken and the loads on each rank's own spheres every step; the normals and distances of the
     /// bridges in the steps that count fusion numbers (`recount_fusion`, or a bridge
     /// formed); the springs before a neighbour rebuild. With `complete` (the end of a
-    /// public call: snapshots, records and clones read every pair), the springs,
-    /// normals and distances travel in any case. The capillary caches never travel:
+    /// public call: snapshots, records and clones read every pair), every pair's load,
+    /// spring, normal and distance travels. The capillary caches never travel:
     /// each rank refills those it reads (`Capillary::refresh`).
     fn interactions(&mut self, dt: f64, recount_fusion: bool, complete: bool) -> Instant {
         let t = Instant::now();
@@ -386,11 +386,9 @@ impl Simulation {
                         &mut sums,
                         (shear, load),
                         None,
-                        (complete, false, complete),
+                        owner.filter(|_| !complete),
+                        (complete, false),
                     );
-                    if let Some(o) = owner.filter(|_| !complete) {
-                        dist::share_cross(&**c, o, load);
-                    }
                 }
                 self.contact_sums = PairSums::total(&sums);
                 self.capillary_sums = PairSums::default();
@@ -431,18 +429,16 @@ impl Simulation {
                         normal: &mut buf.normal[..],
                         dist: &mut buf.dist[..],
                     };
-                    let what = (complete, geometry, complete);
+                    let what = (complete, geometry);
                     dist::share_pass(
                         &**c,
                         list.3,
                         &mut sums,
                         (shear, &mut buf.load),
                         Some(wet),
+                        owner.filter(|_| !complete),
                         what,
                     );
-                    if let Some(o) = owner.filter(|_| !complete) {
-                        dist::share_cross(&**c, o, &mut buf.load);
-                    }
                     let at = |c: usize| list.3.get(c).map_or(0, |&b| b as usize);
                     let evaluated = at(owned.start)..at(owned.end);
                     if geometry {
