@@ -399,6 +399,13 @@ pub(crate) struct Ownership {
     send: Vec<Vec<u32>>,
     /// The pairs each rank evaluates whose loads this rank needs (ascending).
     recv: Vec<Vec<u32>>,
+    /// This rank's spheres that each rank's pairs read (ascending): its halo there.
+    halo_out: Vec<Vec<u32>>,
+    /// Each rank's spheres that this rank's pairs read (ascending): its halo here.
+    halo_in: Vec<Vec<u32>>,
+    /// Whether the other ranks' spheres are current here only in this rank's halo
+    /// (after [`share_halo`]; all of them after [`share_motion`]).
+    partial: bool,
 }
 
 impl Ownership {
@@ -445,19 +452,35 @@ impl Ownership {
         };
         let mut send = vec![Vec::new(); size];
         let mut recv = vec![Vec::new(); size];
+        let mut halo_out = vec![Vec::new(); size];
+        let mut halo_in = vec![Vec::new(); size];
         for (rank, range) in pairs.iter().enumerate() {
             for p in range.clone() {
                 let (a, b) = (owner(i[p]), owner(j[p]));
                 if rank == me {
-                    for q in [a, b] {
-                        if q != me && send[q].last() != Some(&(p as u32)) {
-                            send[q].push(p as u32);
+                    for (q, s) in [(a, i[p]), (b, j[p])] {
+                        if q != me {
+                            if send[q].last() != Some(&(p as u32)) {
+                                send[q].push(p as u32);
+                            }
+                            halo_in[q].push(s);
                         }
                     }
-                } else if a == me || b == me {
-                    recv[rank].push(p as u32);
+                } else {
+                    if a == me || b == me {
+                        recv[rank].push(p as u32);
+                    }
+                    for (q, s) in [(a, i[p]), (b, j[p])] {
+                        if q == me {
+                            halo_out[rank].push(s);
+                        }
+                    }
                 }
             }
+        }
+        for list in halo_out.iter_mut().chain(&mut halo_in) {
+            list.sort_unstable();
+            list.dedup();
         }
         Ownership {
             key,
@@ -465,7 +488,16 @@ impl Ownership {
             spheres,
             send,
             recv,
+            halo_out,
+            halo_in,
+            partial: false,
         }
+    }
+
+    /// Whether spheres outside this rank's halo are out of date here ([`share_halo`]
+    /// since the last [`share_motion`]).
+    pub(crate) fn partial(&self) -> bool {
+        self.partial
     }
 
     /// The chunks of spheres this rank integrates, `(first, end)`.
@@ -507,14 +539,9 @@ pub(crate) fn share_cross(comm: &dyn Comm, own: &Ownership, load: &mut [PairLoad
 
 /// Give every rank every rank's integrated spheres ([`Ownership`]) in place: each of
 /// `motion` (positions, velocities, angular velocities; the resultant forces, read only
-/// between calls, at the end of one); returns the two largest squared displacements
-/// over all ranks from this rank's `top`.
-pub(crate) fn share_motion(
-    comm: &dyn Comm,
-    own: &Ownership,
-    motion: Vec<&mut [DVec3]>,
-    top: [f64; 2],
-) -> [f64; 2] {
+/// between calls, at the end of one). Needed before anything reads the spheres outside
+/// the halo: a neighbour rebuild, the end of a call.
+pub(crate) fn share_motion(comm: &dyn Comm, own: &mut Ownership, motion: Vec<&mut [DVec3]>) {
     let parts: Vec<Range<usize>> = own.spheres.iter().map(|s| s.start * 3..s.end * 3).collect();
     for v in motion {
         let t = Instant::now();
@@ -522,6 +549,57 @@ pub(crate) fn share_motion(
         let t2 = Instant::now();
         count(parts[comm.rank()].len() * 8, (t, t, t2, t2));
     }
+    own.partial = false;
+}
+
+/// Give each rank the integrated positions, velocities and angular velocities
+/// (`motion`) of the other ranks' spheres that its pairs read ([`Ownership`]'s halo),
+/// one send-receive round per other rank, with the two largest squared displacements
+/// `top` of each; returns the two largest over all ranks. The spheres outside the halo
+/// are left as they were (stale until the next [`share_motion`]).
+pub(crate) fn share_halo(
+    comm: &dyn Comm,
+    own: &mut Ownership,
+    [pos, vel, angvel]: [&mut [DVec3]; 3],
+    top: [f64; 2],
+) -> [f64; 2] {
+    let (me, size) = (comm.rank(), comm.size());
+    let t0 = Instant::now();
+    let (mut sent, mut largest) = (0, top);
+    let (mut out, mut back) = (Vec::new(), Vec::new());
+    for k in 1..size {
+        let (to, from) = ((me + k) % size, (me + size - k) % size);
+        out.clear();
+        for &s in &own.halo_out[to] {
+            let s = s as usize;
+            for v in [pos[s], vel[s], angvel[s]] {
+                out.extend(v.to_array());
+            }
+        }
+        out.extend(top);
+        back.clear();
+        back.resize(own.halo_in[from].len() * 9 + 2, 0.0);
+        comm.send_receive(to, &out, from, &mut back);
+        let (spheres, theirs) = back.split_at(back.len() - 2);
+        for (&s, v) in own.halo_in[from].iter().zip(spheres.chunks_exact(9)) {
+            let s = s as usize;
+            pos[s] = DVec3::new(v[0], v[1], v[2]);
+            vel[s] = DVec3::new(v[3], v[4], v[5]);
+            angvel[s] = DVec3::new(v[6], v[7], v[8]);
+        }
+        for &d in theirs {
+            largest = crate::integrator::largest_two(largest, d);
+        }
+        sent += out.len() * 8;
+    }
+    own.partial = true;
+    let t1 = Instant::now();
+    count(sent, (t0, t0, t1, t1));
+    largest
+}
+
+/// The two largest of every rank's two largest squared displacements `top`.
+pub(crate) fn largest_displacements(comm: &dyn Comm, top: [f64; 2]) -> [f64; 2] {
     let mine: Vec<u8> = top.iter().flat_map(|x| x.to_le_bytes()).collect();
     comm.all_gather(&mine).iter().fold([0.0; 2], |t, b| {
         let v = |k: usize| f64::from_le_bytes(b[k * 8..k * 8 + 8].try_into().expect("8 bytes"));
@@ -561,7 +639,7 @@ mod tests {
     }
 
     #[test]
-    fn each_rank_gets_every_load_of_its_spheres_from_the_rank_that_evaluates_it() {
+    fn each_rank_gets_every_load_of_its_spheres_and_every_sphere_of_its_pairs() {
         // 5,000 spheres, each paired with a few later ones (i < j, sorted by i), in
         // chunks of CHUNK pairs.
         let n = 5000u32;
@@ -590,6 +668,29 @@ mod tests {
                 // What r receives from q is what q sends to r.
                 for q in (0..size).filter(|&q| q != r) {
                     assert_eq!(own[r].recv[q], own[q].send[r], "size {size}, {q} → {r}");
+                    assert_eq!(
+                        own[r].halo_in[q], own[q].halo_out[r],
+                        "size {size}, {q} → {r}"
+                    );
+                    assert!(
+                        own[r].halo_in[q]
+                            .iter()
+                            .all(|&s| spheres[q].contains(&(s as usize)))
+                    );
+                }
+                // Every sphere the pairs of r read is r's own or in its halo.
+                for p in pairs[r].clone() {
+                    for s in [i[p], j[p]] {
+                        let q = spheres
+                            .iter()
+                            .position(|x| x.contains(&(s as usize)))
+                            .unwrap();
+                        let seen = q == r || own[r].halo_in[q].binary_search(&s).is_ok();
+                        assert!(
+                            seen,
+                            "size {size}: sphere {s} of pair {p} missing on rank {r}"
+                        );
+                    }
                 }
                 // Every pair on a sphere of r is evaluated by r or received by it.
                 for p in 0..i.len() {

@@ -272,14 +272,19 @@ impl Simulation {
                 .map(|(c, o)| o.own_chunks(&**c)),
         };
         let mut max2 = integrator::step(&mut self.state, &mut self.cell, &input);
-        if let (Some(c), Some(o)) = (&comm, &self.owner) {
+        if let (Some(c), Some(o)) = (&comm, &mut self.owner) {
             let s = &mut self.state;
-            let mut motion = vec![&mut s.pos[..], &mut s.vel[..], &mut s.angvel[..]];
-            // The resultants are read between calls only (the unbalanced force, snapshots).
             if complete {
-                motion.push(&mut s.force[..]);
+                // Between calls every rank holds every sphere, with its resultant (the
+                // unbalanced force, snapshots).
+                let motion = vec![&mut s.pos[..], &mut s.vel, &mut s.angvel, &mut s.force];
+                dist::share_motion(&**c, o, motion);
+                max2 = dist::largest_displacements(&**c, max2);
+            } else {
+                // Within a call the next contact pass reads only the halo.
+                let motion = [&mut s.pos[..], &mut s.vel[..], &mut s.angvel[..]];
+                max2 = dist::share_halo(&**c, o, motion, max2);
             }
-            max2 = dist::share_motion(&**c, o, motion, max2);
         }
         self.neighbours.set_max_displacement2(max2);
         self.timers.lap(Stage::Integration, t);
@@ -316,10 +321,16 @@ impl Simulation {
         };
         let trim = geometry == Geometry::Bridgeable && self.params.trim_unbridged;
         if self.neighbours.needs_rebuild(&self.cell, trim) {
-            // The rebuild carries the springs over: every rank needs all of them.
+            // The rebuild carries the springs over and reads every sphere: every rank
+            // needs all of them.
             if let Some(c) = &comm {
                 let shear = Some(&mut self.pairs.shear[..]);
                 dist::share_pairs(&**c, &self.pairs.chunk_start, shear, None);
+                if let Some(o) = self.owner.as_mut().filter(|o| o.partial()) {
+                    let s = &mut self.state;
+                    let motion = vec![&mut s.pos[..], &mut s.vel[..], &mut s.angvel[..]];
+                    dist::share_motion(&**c, o, motion);
+                }
             }
             let sort = self.params.sort_interval > 0
                 && self
