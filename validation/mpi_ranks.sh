@@ -3,7 +3,8 @@
 # (docs/distributed.md, "Measured"): `sscc bench` on 1 and 2 threads of the default
 # build, on 1 and 2 ranks (one thread each) and 2 ranks × 2 threads of the `mpi`
 # build, and LIGGGHTS on 1 and 2 ranks, at 10k and 80k spheres, dry and wet (10 kPa,
-# sscc only), with the exchange's bytes, all-gathers and seconds per step and the peak
+# sscc only), with the exchange's bytes, messages and seconds per step, the halo
+# spheres and pair loads each rank receives per step, and the peak
 # resident memory of rank 0.
 #
 #   validation/mpi_ranks.sh SSCC_BIN SSCC_MPI_BIN PACKDIR OUT.jsonl [ROUNDS]
@@ -39,6 +40,8 @@ print(json.dumps({
     "code": label, "size": size, "wet": wet == "1", "threads": int(th), "load": float(load),
     "rate": d["particle_steps_per_second"], "ranks": d.get("ranks", 1),
     "exchange_bytes_per_step": x.get("bytes_per_step"), "exchanges_per_step": x.get("messages_per_step"),
+    "halo_spheres_per_step": x.get("halo_spheres_per_step"),
+    "loads_received_per_step": x.get("loads_received_per_step"),
     "exchange_ms_per_step": 1e3 * x.get("seconds", 0) / d["steps"],
     **{f"exchange_{k}_ms_per_step": 1e3 * x.get(f"{k}_seconds", 0) / d["steps"]
        for k in ("encode", "gather", "decode")},
@@ -87,12 +90,14 @@ python3 - "$OUT" <<'PY'
 import json, statistics, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 keys = sorted({(r["size"], r["wet"], r["code"], r["ranks"], r["threads"]) for r in rows})
-print("size wet code ranks×threads  rate (1e6 particle-steps/s)  exchange (kB/step, ms/step)")
+print("size wet code ranks×threads  rate (1e6 particle-steps/s)  exchange (kB/step, ms/step)  halo")
 for k in keys:
     sel = [r for r in rows if (r["size"], r["wet"], r["code"], r["ranks"], r["threads"]) == k]
     rate = statistics.median(r["rate"] for r in sel) / 1e6
     xb = [r.get("exchange_bytes_per_step") for r in sel if r.get("exchange_bytes_per_step")]
     xm = [r.get("exchange_ms_per_step") for r in sel if r.get("exchange_ms_per_step")]
+    halo = [r.get("halo_spheres_per_step") for r in sel if r.get("halo_spheres_per_step")]
     x = f"{statistics.median(xb) / 1e3:8.1f} {statistics.median(xm):6.3f}" if xb else ""
+    x += f"  halo {statistics.median(halo):8.0f} spheres/step" if halo else ""
     print(f"{k[0]:>4} {'wet' if k[1] else 'dry'} {k[2]:>8} {k[3]}×{k[4]}  {rate:7.2f}  {x}")
 PY

@@ -128,13 +128,15 @@ static NANOS: AtomicU64 = AtomicU64::new(0);
 static ENCODE: AtomicU64 = AtomicU64::new(0);
 static GATHER: AtomicU64 = AtomicU64::new(0);
 static DECODE: AtomicU64 = AtomicU64::new(0);
+static HALO: AtomicU64 = AtomicU64::new(0);
+static LOADS: AtomicU64 = AtomicU64::new(0);
 
 /// What the exchanges of this process have cost so far.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Traffic {
-    /// Bytes this rank contributed to all-gathers.
+    /// Bytes this rank contributed to the exchanges.
     pub bytes_sent: u64,
-    /// All-gathers made (of the chunk sums, or in place of one per-pair array).
+    /// Exchanges made (collectives and send-receive rounds).
     pub exchanges: u64,
     /// Wall time inside them (s), waiting for slower ranks included: the sum of the
     /// three parts below.
@@ -145,6 +147,10 @@ pub struct Traffic {
     pub gather_seconds: f64,
     /// Of which reading the other ranks' bytes into the arrays (s).
     pub decode_seconds: f64,
+    /// Other ranks' spheres received in halo exchanges (each counted once per step).
+    pub halo_spheres: u64,
+    /// Pair loads received from the ranks that evaluated them.
+    pub loads_received: u64,
 }
 
 /// The traffic of this process since it started.
@@ -157,6 +163,8 @@ pub fn traffic() -> Traffic {
         encode_seconds: s(&ENCODE),
         gather_seconds: s(&GATHER),
         decode_seconds: s(&DECODE),
+        halo_spheres: HALO.load(Ordering::Relaxed),
+        loads_received: LOADS.load(Ordering::Relaxed),
     }
 }
 
@@ -532,6 +540,7 @@ pub(crate) fn share_cross(comm: &dyn Comm, own: &Ownership, load: &mut [PairLoad
             };
         }
         sent += out.len() * 8;
+        LOADS.fetch_add(own.recv[from].len() as u64, Ordering::Relaxed);
     }
     let t1 = Instant::now();
     count(sent, (t0, t0, t1, t1));
@@ -591,6 +600,7 @@ pub(crate) fn share_halo(
             largest = crate::integrator::largest_two(largest, d);
         }
         sent += out.len() * 8;
+        HALO.fetch_add(own.halo_in[from].len() as u64, Ordering::Relaxed);
     }
     own.partial = true;
     let t1 = Instant::now();

@@ -188,6 +188,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "encode_seconds": after.encode_seconds - traffic.encode_seconds,
         "gather_seconds": after.gather_seconds - traffic.gather_seconds,
         "decode_seconds": after.decode_seconds - traffic.decode_seconds,
+        "halo_spheres_per_step": per_step(after.halo_spheres - traffic.halo_spheres),
+        "loads_received_per_step": per_step(after.loads_received - traffic.loads_received),
     });
     if crate::console::silent() {
         return Ok(());
@@ -229,7 +231,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("  start-up {startup_seconds:.3} s (file read and set-up {load_seconds:.3} s)");
         if ranks > 1 {
             println!(
-                "  {ranks} ranks: {exchange} (this rank's bytes and all-gathers per step, seconds in them)"
+                "  {ranks} ranks: {exchange} (per step: this rank's bytes and exchanges, the halo spheres and loads it received; seconds in the exchanges)"
             );
         }
         for s in Stage::ALL {
