@@ -175,12 +175,18 @@ struct Scratch {
     out: Wire,
     all: Vec<u8>,
     at: Vec<Range<usize>>,
+    /// The values a send-receive round sends and receives (allocated once: a fresh
+    /// buffer of this size would be mapped and faulted in at every step).
+    send: Vec<f64>,
+    recv: Vec<f64>,
 }
 
 static SCRATCH: Mutex<Scratch> = Mutex::new(Scratch {
     out: Wire(Vec::new()),
     all: Vec::new(),
     at: Vec::new(),
+    send: Vec::new(),
+    recv: Vec::new(),
 });
 
 /// Bytes a [`Wire`] takes for one [`PairSums`].
@@ -265,7 +271,7 @@ pub(crate) fn share_pass(
         .then(|| chunks.iter().map(|c| c.len() * SUMS_BYTES).collect());
     {
         let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
-        let Scratch { out, all, at } = &mut *scratch;
+        let Scratch { out, all, at, .. } = &mut *scratch;
         let t0 = Instant::now();
         out.0.clear();
         for c in chunks[me].clone() {
@@ -354,7 +360,7 @@ pub(crate) fn share_listed(
     let pairs = pair_parts(bounds, size);
     let lens: Vec<usize> = pairs.iter().map(|r| of(r).len() * 32).collect();
     let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
-    let Scratch { out, all, at } = &mut *scratch;
+    let Scratch { out, all, at, .. } = &mut *scratch;
     let t0 = Instant::now();
     out.0.clear();
     for &p in of(&pairs[me]) {
@@ -519,27 +525,29 @@ impl Ownership {
 /// ([`Ownership`]), one send-receive round per other rank, counted in [`traffic`].
 pub(crate) fn share_cross(comm: &dyn Comm, own: &Ownership, load: &mut [PairLoad]) {
     let (me, size) = (comm.rank(), comm.size());
+    let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
+    let Scratch { send, recv, .. } = &mut *scratch;
     let t0 = Instant::now();
     let mut sent = 0;
     for k in 1..size {
         let (to, from) = ((me + k) % size, (me + size - k) % size);
         // One value more than the loads: no message is empty.
-        let mut out = Vec::with_capacity(own.send[to].len() * 6 + 1);
+        send.clear();
         for &p in &own.send[to] {
             let l = load[p as usize];
-            out.extend(l.force.to_array());
-            out.extend(l.moment.to_array());
+            send.extend(l.force.to_array());
+            send.extend(l.moment.to_array());
         }
-        out.push(0.0);
-        let mut back = vec![0.0; own.recv[from].len() * 6 + 1];
-        comm.send_receive(to, &out, from, &mut back);
-        for (&p, v) in own.recv[from].iter().zip(back.chunks_exact(6)) {
+        send.push(0.0);
+        recv.resize(own.recv[from].len() * 6 + 1, 0.0);
+        comm.send_receive(to, send, from, recv);
+        for (&p, v) in own.recv[from].iter().zip(recv.chunks_exact(6)) {
             load[p as usize] = PairLoad {
                 force: DVec3::new(v[0], v[1], v[2]),
                 moment: DVec3::new(v[3], v[4], v[5]),
             };
         }
-        sent += out.len() * 8;
+        sent += send.len() * 8;
         LOADS.fetch_add(own.recv[from].len() as u64, Ordering::Relaxed);
     }
     let t1 = Instant::now();
@@ -573,9 +581,14 @@ pub(crate) fn share_halo(
     top: [f64; 2],
 ) -> [f64; 2] {
     let (me, size) = (comm.rank(), comm.size());
+    let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
+    let Scratch {
+        send: out,
+        recv: back,
+        ..
+    } = &mut *scratch;
     let t0 = Instant::now();
     let (mut sent, mut largest) = (0, top);
-    let (mut out, mut back) = (Vec::new(), Vec::new());
     for k in 1..size {
         let (to, from) = ((me + k) % size, (me + size - k) % size);
         out.clear();
@@ -586,9 +599,8 @@ pub(crate) fn share_halo(
             }
         }
         out.extend(top);
-        back.clear();
         back.resize(own.halo_in[from].len() * 9 + 2, 0.0);
-        comm.send_receive(to, &out, from, &mut back);
+        comm.send_receive(to, out, from, back);
         let (spheres, theirs) = back.split_at(back.len() - 2);
         for (&s, v) in own.halo_in[from].iter().zip(spheres.chunks_exact(9)) {
             let s = s as usize;
