@@ -27,7 +27,6 @@ use glam::DVec3;
 
 use crate::capillary::ChunkBridges;
 use crate::contact::PairLoad;
-use crate::par::CHUNK;
 use crate::stress::PairSums;
 use crate::wire::{Reader, Wire};
 
@@ -397,16 +396,15 @@ fn count(bytes: usize, (t0, t1, t2, t3): (Instant, Instant, Instant, Instant)) {
 }
 
 /// Who advances which spheres in a sample shared over ranks, and which pair loads
-/// must travel for it: each rank integrates its own chunks of [`CHUNK`] spheres (cut
-/// where its [`owned_chunks`] of pairs start, so that it evaluates most of the pairs of
-/// its spheres itself) and receives the loads of the other pairs of its spheres from the
-/// ranks that evaluated them. Fixed between neighbour builds.
+/// must travel for it: each rank integrates a contiguous range of spheres, from the
+/// first sphere i of its [`owned_chunks`] of pairs (the pairs are sorted by i, so it
+/// evaluates every pair (i, j) of its spheres i itself, but a few of its first sphere's)
+/// and receives the loads of the other pairs of its spheres from the ranks that
+/// evaluated them. Fixed between neighbour builds.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Ownership {
     /// The neighbour build, pair count and rank count it was made for.
     key: (u64, usize, usize),
-    /// Each rank's chunks of spheres.
-    chunks: Vec<Range<usize>>,
     /// Each rank's spheres.
     spheres: Vec<Range<usize>>,
     /// The pairs this rank evaluates whose loads each rank needs (ascending).
@@ -438,31 +436,22 @@ impl Ownership {
         if let Some(o) = old.filter(|o| o.key == key) {
             return o;
         }
-        let n_chunks = n.div_ceil(CHUNK);
         let pairs = if bounds.is_empty() {
             vec![0..0; size]
         } else {
             pair_parts(bounds, size)
         };
-        // Rank r's spheres start at the chunk of spheres holding the first i of its pairs.
-        let cut = |r: usize| {
-            if r == 0 {
-                return 0;
-            }
-            if r >= size {
-                return n_chunks;
-            }
-            let first = i.get(pairs[r].start).map_or(n, |&s| s as usize);
-            first.div_ceil(CHUNK).min(n_chunks)
+        // Rank r's spheres start at the first i of its pairs (the pairs are sorted by i).
+        let cut = |r: usize| match r {
+            0 => 0,
+            r if r >= size => n,
+            r => i.get(pairs[r].start).map_or(n, |&s| s as usize).min(n),
         };
-        let chunks: Vec<Range<usize>> = (0..size).map(|r| cut(r)..cut(r + 1).max(cut(r))).collect();
-        let spheres: Vec<Range<usize>> = chunks
-            .iter()
-            .map(|c| (c.start * CHUNK).min(n)..(c.end * CHUNK).min(n))
-            .collect();
+        let spheres: Vec<Range<usize>> =
+            (0..size).map(|r| cut(r)..cut(r + 1).max(cut(r))).collect();
         let owner = |s: u32| {
-            let c = s as usize / CHUNK;
-            chunks.partition_point(|r| r.end <= c).min(size - 1)
+            let s = s as usize;
+            spheres.partition_point(|r| r.end <= s).min(size - 1)
         };
         let mut send = vec![Vec::new(); size];
         let mut recv = vec![Vec::new(); size];
@@ -498,7 +487,6 @@ impl Ownership {
         }
         Ownership {
             key,
-            chunks,
             spheres,
             send,
             recv,
@@ -514,10 +502,10 @@ impl Ownership {
         self.partial
     }
 
-    /// The chunks of spheres this rank integrates, `(first, end)`.
-    pub(crate) fn own_chunks(&self, comm: &dyn Comm) -> (usize, usize) {
-        let c = &self.chunks[comm.rank()];
-        (c.start, c.end)
+    /// The spheres this rank integrates, `(first, end)`.
+    pub(crate) fn own_spheres(&self, comm: &dyn Comm) -> (usize, usize) {
+        let s = &self.spheres[comm.rank()];
+        (s.start, s.end)
     }
 }
 
@@ -663,7 +651,7 @@ mod tests {
     #[test]
     fn each_rank_gets_every_load_of_its_spheres_and_every_sphere_of_its_pairs() {
         // 5,000 spheres, each paired with a few later ones (i < j, sorted by i), in
-        // chunks of CHUNK pairs.
+        // chunks of 1,024 pairs.
         let n = 5000u32;
         let (mut i, mut j) = (Vec::new(), Vec::new());
         for a in 0..n {
@@ -679,14 +667,21 @@ mod tests {
             let own: Vec<Ownership> = (0..size)
                 .map(|r| Ownership::of(None, &Place(r, size), (&i, &j, &bounds), n as usize, 1))
                 .collect();
-            // The spheres are cut once, in order, in whole chunks.
+            // The spheres are cut once, in order, where each rank's pairs start.
             let spheres = &own[0].spheres;
             assert_eq!(spheres[0].start, 0);
             assert_eq!(spheres[size - 1].end, n as usize);
             assert!(spheres.windows(2).all(|w| w[0].end == w[1].start));
-            assert!(spheres.iter().all(|s| s.start % CHUNK == 0));
             let pairs = pair_parts(&bounds, size);
+            for r in 1..size {
+                assert_eq!(spheres[r].start, i[pairs[r].start] as usize);
+            }
             for r in 0..size {
+                // r evaluates the pairs (i, j) of its spheres i, but a few of its first's.
+                for p in (0..i.len()).filter(|&p| spheres[r].contains(&(i[p] as usize))) {
+                    let first = i[p] as usize == spheres[r].start;
+                    assert!(pairs[r].contains(&p) || first && r > 0 && pairs[r - 1].contains(&p));
+                }
                 // What r receives from q is what q sends to r.
                 for q in (0..size).filter(|&q| q != r) {
                     assert_eq!(own[r].recv[q], own[q].send[r], "size {size}, {q} → {r}");

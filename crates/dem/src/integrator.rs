@@ -36,8 +36,8 @@ pub struct StepInput<'a> {
     pub reference: &'a [DVec3],
     /// Cell size at the last neighbour-list build.
     pub reference_size: DVec3,
-    /// The chunks of 1,024 spheres (`CHUNK`) to advance, `first..end` (a sample shared over
-    /// ranks advances its own; the others are left as they are); `None`: all.
+    /// The spheres to advance, `first..end` (a sample shared over ranks advances its
+    /// own; the others are left as they are); `None`: all.
     pub owned: Option<(usize, usize)>,
 }
 
@@ -77,13 +77,22 @@ fn advance(state: &mut State, cell: &mut Cell, input: &StepInput, avx2: Option<A
     )
         .into_par_iter()
         .enumerate()
-        .filter(|(c, _)| {
-            input
-                .owned
-                .is_none_or(|(first, end)| (first..end).contains(c))
+        .filter_map(|(c, (pos, vel, angvel, force))| {
+            // The chunk's spheres that are advanced here.
+            let start = c * CHUNK;
+            let (lo, hi) = input.owned.map_or((start, start + pos.len()), |(a, b)| {
+                (a.max(start), b.min(start + pos.len()))
+            });
+            let part = lo.saturating_sub(start)..hi.saturating_sub(start);
+            (lo < hi).then(|| {
+                let (pos, vel) = (&mut pos[part.clone()], &mut vel[part.clone()]);
+                (
+                    lo..hi,
+                    (pos, vel, &mut angvel[part.clone()], &mut force[part]),
+                )
+            })
         })
-        .map(|(c, (pos, vel, angvel, force))| {
-            let range = c * CHUNK..c * CHUNK + pos.len();
+        .map(|(range, (pos, vel, angvel, force))| {
             // Equal-length chunk slices: indexing them by k needs no bounds checks.
             let n = pos.len();
             let chunk = Chunk {
@@ -401,6 +410,25 @@ mod tests {
             bits(&one, &c1, t1) == bits(&four, &c4, t4),
             "lanes and one at a time differ"
         );
+        // Advanced in parts that cut chunks (as the ranks of a shared sample do), each
+        // sphere gets the same bits, and the parts' largest displacements are the whole's.
+        let mut top = [0.0; 2];
+        for (a, b) in [(0, 1030), (1030, 1031), (1031, 2047), (2047, n)] {
+            let (mut part, mut c) = (state.clone(), cell);
+            let owned = Some((a, b));
+            let [x, y] = advance(&mut part, &mut c, &StepInput { owned, ..input }, Some(avx2));
+            top = largest_two(largest_two(top, x), y);
+            for k in 0..n {
+                let same = [part.pos[k], part.vel[k], part.angvel[k], part.force[k]]
+                    == [four.pos[k], four.vel[k], four.angvel[k], four.force[k]];
+                let untouched = [part.pos[k], part.vel[k]] == [state.pos[k], state.vel[k]];
+                assert!(
+                    if (a..b).contains(&k) { same } else { untouched },
+                    "sphere {k}"
+                );
+            }
+        }
+        assert_eq!(top.map(f64::to_bits), t4.map(f64::to_bits));
         // The fixed spheres keep their velocities, the others change theirs.
         for (i, (v, v0)) in four.vel.iter().zip(&state.vel).enumerate() {
             assert_eq!(v == v0, state.fixed.contains(&(i as u32)), "sphere {i}");

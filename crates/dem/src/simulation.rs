@@ -269,7 +269,7 @@ impl Simulation {
             owned: comm
                 .as_ref()
                 .zip(self.owner.as_ref())
-                .map(|(c, o)| o.own_chunks(&**c)),
+                .map(|(c, o)| o.own_spheres(&**c)),
         };
         let mut max2 = integrator::step(&mut self.state, &mut self.cell, &input);
         if let (Some(c), Some(o)) = (&comm, &mut self.owner) {
