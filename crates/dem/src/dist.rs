@@ -6,10 +6,11 @@
 //! range of pair chunks ([`owned_chunks`]) and advances its own spheres
 //! (`Ownership`). The ranks exchange what the later stages read: every step the
 //! per-chunk sums and the bridges formed and broken (`share_pass`), the loads of the
-//! pairs on another rank's spheres (`share_cross`) and the advanced spheres
-//! (`share_motion`); the springs, the bridges' normals and distances only in the steps
-//! that read them (`share_pairs`, `share_listed`); the capillary caches never (each rank
-//! refills those it reads). Each rank then holds exactly the arrays one process would
+//! pairs on another rank's spheres (`share_cross`) and the halo, the advanced spheres
+//! that another rank's pairs read (`share_halo`); every advanced sphere (`share_motion`),
+//! the springs, the bridges' normals and distances only in the steps that read them
+//! (`share_pairs`, `share_listed`); the capillary caches never (each rank refills those
+//! it reads). Each rank then holds exactly the arrays one process would
 //! have computed wherever they are read, and all of them between two calls of
 //! `Simulation::run`. The per-chunk sums are added in chunk order as in one
 //! process: the numbers are those of the one-process run, bit for bit, whatever the
