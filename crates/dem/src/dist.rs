@@ -28,6 +28,7 @@ use glam::DVec3;
 
 use crate::capillary::ChunkBridges;
 use crate::contact::PairLoad;
+use crate::neighbours::Fresh;
 use crate::stress::PairSums;
 use crate::wire::{Reader, Wire};
 
@@ -382,6 +383,20 @@ pub(crate) fn share_listed(
         debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
     }
     count(out.0.len(), (t0, t1, t2, Instant::now()));
+}
+
+/// Give every rank every rank's pairs of a shared neighbour search (`mine`, this
+/// rank's), in rank order, counted in [`traffic`].
+pub(crate) fn share_search(comm: &dyn Comm, mine: Fresh) -> Fresh {
+    let (mut all, mut at) = (Vec::new(), Vec::new());
+    let t0 = Instant::now();
+    let bytes = mine.bytes();
+    let t1 = Instant::now();
+    comm.all_gather_into(&bytes, None, &mut all, &mut at);
+    let t2 = Instant::now();
+    let fresh = Fresh::from_bytes(at.iter().map(|r| &all[r.clone()]), mine.trimmed());
+    count(bytes.len(), (t0, t1, t2, Instant::now()));
+    fresh
 }
 
 /// Count an exchange of `bytes` from this rank, timed at the start, after encoding,

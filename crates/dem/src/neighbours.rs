@@ -22,6 +22,8 @@
 //! run (docs/physics.md §2.11). When bridges may form within the rupture gap the full
 //! list is asked for, and a trimmed one is rebuilt first ([`Neighbours::needs_rebuild`]).
 
+use std::ops::Range;
+
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -249,7 +251,9 @@ impl Neighbours {
     }
 
     /// Wrap positions into the cell, renumber the spheres in Morton order when `sort`
-    /// is set (the old pairs follow), rebuild the pair list carrying history over
+    /// is set (the old pairs follow), search the new pairs (with `shared`, only this
+    /// rank's chunks of spheres, then every rank's pairs gathered in rank order: the
+    /// same list), rebuild the pair list carrying history over
     /// (trimmed when `trim` is set: only with bridges forming at contact only, see the
     /// module documentation) with bridge flags when `flags` is set (the capillary
     /// interaction is on), and rebuild the adjacency. `remap(origin, pairs, state)`
@@ -257,12 +261,13 @@ impl Neighbours {
     /// pair, its index in the old list (`u32::MAX` for a new pair). It is called before
     /// the adjacency is built, so that the adjacency reuses `origin`'s memory rather
     /// than leaving it as a hole in the heap.
-    pub fn rebuild(
+    pub(crate) fn rebuild(
         &mut self,
         state: &mut State,
         cell: &Cell,
         pairs: &mut Pairs,
         (sort, trim, flags): (bool, bool, bool),
+        shared: Option<SharedSearch>,
         remap: impl FnOnce(&[u32], &Pairs, &State),
     ) -> Rebuild {
         let n = state.len();
@@ -276,7 +281,16 @@ impl Neighbours {
             renumber(pairs, &order::inverse(&perm));
             perm
         });
-        let mut fresh = self.search(state, cell, pairs.len() + pairs.len() / 16, trim);
+        let estimate = pairs.len() + pairs.len() / 16;
+        let all = 0..n.div_ceil(CHUNK);
+        let mut fresh = match shared {
+            Some(SharedSearch { rank, size, gather }) => {
+                let cut = |r: usize| all.end * r / size;
+                let part = cut(rank)..cut(rank + 1);
+                gather(self.search(state, cell, estimate / size, trim, part))
+            }
+            None => self.search(state, cell, estimate, trim, all),
+        };
         let mut origin = match_old(n, pairs, &fresh);
         let chunk_start = trim.then(|| drop_far_unbridged(&mut fresh, &mut origin, &pairs.bridge));
         *pairs = carry_history(pairs, &origin, fresh.into_pairs(chunk_start, flags));
@@ -292,13 +306,21 @@ impl Neighbours {
         Rebuild { order }
     }
 
-    /// All pairs (i < j, shift) within their cutoff, sorted by (i, j, shift), as the
-    /// new list's (i, j, shift) columns; with `trim`, whether each lies within
-    /// contact + skin too (`near`, see the module documentation). Chunks of spheres are
-    /// searched in parallel in waves, each into a scratch buffer reused from wave to
-    /// wave, and appended to the columns in order: the output grows in place (no
-    /// per-chunk vectors left on the heap, no concatenated copy).
-    fn search(&self, state: &State, cell: &Cell, estimate: usize, trim: bool) -> Fresh {
+    /// All pairs (i < j, shift) within their cutoff of the spheres i of the chunks
+    /// `chunks`, sorted by (i, j, shift), as the new list's (i, j, shift) columns; with
+    /// `trim`, whether each lies within contact + skin too (`near`, see the module
+    /// documentation). Chunks of spheres are searched in parallel in waves, each into a
+    /// scratch buffer reused from wave to wave, and appended to the columns in order:
+    /// the output grows in place (no per-chunk vectors left on the heap, no
+    /// concatenated copy).
+    fn search(
+        &self,
+        state: &State,
+        cell: &Cell,
+        estimate: usize,
+        trim: bool,
+        chunks: Range<usize>,
+    ) -> Fresh {
         let cutoff = self.cutoff();
         let nb = (cell.size / cutoff)
             .floor()
@@ -400,11 +422,10 @@ impl Neighbours {
             }
         };
         let mut fresh = Fresh::with_capacity(estimate, trim);
-        let n_chunks = n.div_ceil(CHUNK);
         let wave = 8 * rayon::current_num_threads().max(1);
-        let mut scratch: Vec<(Found, Row)> = vec![(Vec::new(), Vec::new()); wave.min(n_chunks)];
-        for first in (0..n_chunks).step_by(wave) {
-            let last = (first + wave).min(n_chunks);
+        let mut scratch: Vec<(Found, Row)> = vec![(Vec::new(), Vec::new()); wave.min(chunks.len())];
+        for first in chunks.clone().step_by(wave) {
+            let last = (first + wave).min(chunks.end);
             scratch[..last - first]
                 .par_iter_mut()
                 .enumerate()
@@ -421,7 +442,7 @@ impl Neighbours {
             }
             // Reserve the projected total (+ 1/16) once the first waves tell the density:
             // columns grown by doubling would leave their old blocks on the heap.
-            let projected = fresh.i.len() * n_chunks / last;
+            let projected = fresh.i.len() * chunks.len() / (last - chunks.start);
             fresh.reserve_total(projected + projected / 16);
         }
         // The projection's excess (6 % and more) handed back: its pages, once a
@@ -431,14 +452,72 @@ impl Neighbours {
     }
 }
 
+/// A neighbour search shared over the `size` ranks of a sample: this rank, `rank`,
+/// searches its share of the chunks of spheres, and `gather` returns every rank's
+/// pairs in rank order.
+pub(crate) struct SharedSearch<'a> {
+    pub(crate) rank: usize,
+    pub(crate) size: usize,
+    pub(crate) gather: &'a dyn Fn(Fresh) -> Fresh,
+}
+
 /// The (i, j, shift) columns of a freshly searched pair list, and for a trimmed build
 /// whether each pair lies within contact + skin (`near`).
 #[derive(Debug, Default)]
-struct Fresh {
+pub(crate) struct Fresh {
     i: Vec<u32>,
     j: Vec<u32>,
     shift: Vec<[i8; 3]>,
     near: Option<Vec<bool>>,
+}
+
+/// Bytes per pair of [`Fresh::bytes`]: i, j and the shift (and, trimmed, near).
+const FRESH_BYTES: usize = 4 + 4 + 3;
+
+impl Fresh {
+    /// Its columns as bytes, pair by pair (i, j little-endian, the shift, near).
+    pub(crate) fn bytes(&self) -> Vec<u8> {
+        let near = self.near.as_deref();
+        let width = FRESH_BYTES + usize::from(near.is_some());
+        let mut out = Vec::with_capacity(self.i.len() * width);
+        for p in 0..self.i.len() {
+            out.extend(self.i[p].to_le_bytes());
+            out.extend(self.j[p].to_le_bytes());
+            out.extend(self.shift[p].map(|s| s as u8));
+            if let Some(near) = near {
+                out.push(u8::from(near[p]));
+            }
+        }
+        out
+    }
+
+    /// The pairs of `parts` (each as [`Fresh::bytes`]) one after the other, with the
+    /// `near` column when `near` is set.
+    pub(crate) fn from_bytes<'a>(
+        parts: impl Iterator<Item = &'a [u8]> + Clone,
+        near: bool,
+    ) -> Self {
+        let width = FRESH_BYTES + usize::from(near);
+        let total = parts.clone().map(|b| b.len() / width).sum();
+        let mut fresh = Fresh::with_capacity(total, near);
+        for part in parts {
+            for b in part.chunks_exact(width) {
+                let u32_at = |k: usize| u32::from_le_bytes([b[k], b[k + 1], b[k + 2], b[k + 3]]);
+                fresh.i.push(u32_at(0));
+                fresh.j.push(u32_at(4));
+                fresh.shift.push([b[8] as i8, b[9] as i8, b[10] as i8]);
+                if let Some(n) = &mut fresh.near {
+                    n.push(b[11] == 1);
+                }
+            }
+        }
+        fresh
+    }
+
+    /// Whether it has the `near` column (a trimmed build).
+    pub(crate) fn trimmed(&self) -> bool {
+        self.near.is_some()
+    }
 }
 
 impl Fresh {
@@ -604,4 +683,32 @@ fn carry_history(old: &Pairs, origin: &[u32], mut new: Pairs) -> Pairs {
             .for_each(|(b, &o)| *b = old.bridge[o as usize]);
     }
     new
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn searched_pairs_travel_as_bytes_and_join_in_rank_order() {
+        let part = |k: u32, near: bool| Fresh {
+            i: vec![k, k + 1],
+            j: vec![k + 70_000, u32::MAX],
+            shift: vec![[-1, 0, 1], [127, -128, 0]],
+            near: near.then(|| vec![true, false]),
+        };
+        for near in [false, true] {
+            let (a, b) = (part(3, near), part(9, near));
+            let (ab, bb) = (a.bytes(), b.bytes());
+            assert_eq!(ab.len(), 2 * (11 + usize::from(near)));
+            let joined = Fresh::from_bytes([&ab[..], &bb[..]].into_iter(), near);
+            assert_eq!(joined.i, [3, 4, 9, 10]);
+            assert_eq!(joined.j, [70_003, u32::MAX, 70_009, u32::MAX]);
+            assert_eq!(
+                joined.shift,
+                [[-1, 0, 1], [127, -128, 0], [-1, 0, 1], [127, -128, 0]]
+            );
+            assert_eq!(joined.near, near.then(|| vec![true, false, true, false]));
+        }
+    }
 }

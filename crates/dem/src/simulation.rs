@@ -15,7 +15,7 @@ use crate::contact::{self, ContactLaw, Dry, Geometry, PairBuffers};
 use crate::dist;
 use crate::integrator::{self, StepInput};
 use crate::material::Material;
-use crate::neighbours::{Neighbours, Pairs};
+use crate::neighbours::{Neighbours, Pairs, SharedSearch};
 use crate::order;
 use crate::packing_io::Packing;
 use crate::servo::{self, Control, ServoParams};
@@ -342,11 +342,22 @@ impl Simulation {
             self.buf = PairBuffers::default();
             let flags = self.capillary.is_some();
             let capillary = &mut self.capillary;
+            // A sample shared over ranks: each searches its share of the spheres.
+            let gather = |mine| match &comm {
+                Some(c) => dist::share_search(&**c, mine),
+                None => mine,
+            };
+            let shared = comm.as_ref().map(|c| SharedSearch {
+                rank: c.rank(),
+                size: c.size(),
+                gather: &gather,
+            });
             let rebuilt = self.neighbours.rebuild(
                 &mut self.state,
                 &self.cell,
                 &mut self.pairs,
                 (sort, trim, flags),
+                shared,
                 |origin, pairs, state| {
                     if let Some(cap) = capillary {
                         cap.remap(origin, pairs, &state.radius);
