@@ -135,9 +135,9 @@ fn group_by(groups: usize, len: usize, key: impl Fn(usize) -> usize) -> (Vec<u32
 /// What a rebuild changed, for callers that carry their own per-sphere data (per-pair
 /// data follow the list through the `remap` argument of [`Neighbours::rebuild`]).
 #[derive(Debug, Clone)]
-pub struct Rebuild {
+pub(crate) struct Rebuild {
     /// The spheres' renumbering (new index → old index), when they were re-sorted.
-    pub order: Option<Vec<u32>>,
+    pub(crate) order: Option<Vec<u32>>,
 }
 
 /// Verlet-list bookkeeping: skin, extra range, reference configuration of the last
