@@ -479,13 +479,13 @@ impl Fresh {
     pub(crate) fn bytes(&self) -> Vec<u8> {
         let near = self.near.as_deref();
         let width = FRESH_BYTES + usize::from(near.is_some());
-        let mut out = Vec::with_capacity(self.i.len() * width);
-        for p in 0..self.i.len() {
-            out.extend(self.i[p].to_le_bytes());
-            out.extend(self.j[p].to_le_bytes());
-            out.extend(self.shift[p].map(|s| s as u8));
+        let mut out = vec![0; self.i.len() * width];
+        for (p, b) in out.chunks_exact_mut(width).enumerate() {
+            b[0..4].copy_from_slice(&self.i[p].to_le_bytes());
+            b[4..8].copy_from_slice(&self.j[p].to_le_bytes());
+            b[8..11].copy_from_slice(&self.shift[p].map(|s| s as u8));
             if let Some(near) = near {
-                out.push(u8::from(near[p]));
+                b[11] = u8::from(near[p]);
             }
         }
         out
@@ -500,15 +500,16 @@ impl Fresh {
         let width = FRESH_BYTES + usize::from(near);
         let total = parts.clone().map(|b| b.len() / width).sum();
         let mut fresh = Fresh::with_capacity(total, near);
+        let word = |b: &[u8], k: usize| u32::from_le_bytes([b[k], b[k + 1], b[k + 2], b[k + 3]]);
         for part in parts {
-            for b in part.chunks_exact(width) {
-                let u32_at = |k: usize| u32::from_le_bytes([b[k], b[k + 1], b[k + 2], b[k + 3]]);
-                fresh.i.push(u32_at(0));
-                fresh.j.push(u32_at(4));
-                fresh.shift.push([b[8] as i8, b[9] as i8, b[10] as i8]);
-                if let Some(n) = &mut fresh.near {
-                    n.push(b[11] == 1);
-                }
+            let pairs = || part.chunks_exact(width);
+            fresh.i.extend(pairs().map(|b| word(b, 0)));
+            fresh.j.extend(pairs().map(|b| word(b, 4)));
+            fresh
+                .shift
+                .extend(pairs().map(|b| [b[8] as i8, b[9] as i8, b[10] as i8]));
+            if let Some(n) = &mut fresh.near {
+                n.extend(pairs().map(|b| b[11] == 1));
             }
         }
         fresh
