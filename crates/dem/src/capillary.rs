@@ -451,7 +451,7 @@ impl Capillary {
         n_spheres: usize,
         pairs: &Pairs,
         buf: &mut PairBuffers,
-        adjacency: &Adjacency,
+        (adjacency, shared): (&Adjacency, Option<SharedCount>),
     ) -> PairSums {
         // An unbridged pair's force factor is 1, whatever its history, so the step of a
         // bridge's formation (which applies the factor before its count) does not
@@ -471,7 +471,7 @@ impl Capillary {
             let sums: Vec<PairSums> = parts.into_iter().map(|p| p.sums).collect();
             return PairSums::total(&sums);
         }
-        self.count_fusion(n_spheres, pairs, buf);
+        self.count_fusion(n_spheres, pairs, buf, shared);
         let spec = self.settings.table.spec();
         let (factor, cache, bridge) = (&self.factor, &self.cache, &pairs.bridge);
         let (normal, dist) = (&buf.normal, &buf.dist);
@@ -546,7 +546,15 @@ impl Capillary {
     }
 
     /// Recount the fusion number of every bridge.
-    fn count_fusion(&mut self, n_spheres: usize, pairs: &Pairs, buf: &PairBuffers) {
+    fn count_fusion(
+        &mut self,
+        n_spheres: usize,
+        pairs: &Pairs,
+        buf: &PairBuffers,
+        shared: Option<SharedCount>,
+    ) {
+        let spheres = shared.as_ref().map_or(0..n_spheres, |s| s.spheres.clone());
+        let here = |s: u32| spheres.contains(&(s as usize));
         let mut geoms = std::mem::take(&mut self.geoms);
         geoms.clear();
         self.geom_pairs.clear();
@@ -557,23 +565,44 @@ impl Capillary {
         );
         geoms.par_extend(self.geom_pairs.par_iter().map(|&p| {
             let p = p as usize;
-            let (_, delta_i, delta_j) = self.evaluate(p, buf.dist[p]);
+            let (i, j) = (pairs.i[p], pairs.j[p]);
+            // A bridge with no end here is only placed (its geometry is not read).
+            let (delta_i, delta_j) = if here(i) || here(j) {
+                let (_, di, dj) = self.evaluate(p, buf.dist[p]);
+                (di, dj)
+            } else {
+                (0.0, 0.0)
+            };
             BridgeGeom {
-                i: pairs.i[p],
-                j: pairs.j[p],
+                i,
+                j,
                 normal: buf.normal[p],
                 delta_i,
                 delta_j,
             }
         }));
-        let m = self.workspace.compute(n_spheres, &geoms);
-        for (&p, &m) in self.geom_pairs.iter().zip(m) {
+        let mut counted = self
+            .workspace
+            .compute_part(n_spheres, &geoms, spheres)
+            .to_vec();
+        if let Some(s) = &shared {
+            (s.sum)(&mut counted);
+        }
+        for (&p, &m) in self.geom_pairs.iter().zip(&counted) {
             self.fusion[p as usize] = m;
             self.factor[p as usize] = self.settings.rule.factor(m);
         }
         self.geoms = geoms;
         self.recount = false;
     }
+}
+
+/// A fusion count shared over the ranks of a sample: this rank counts the bridge ends
+/// on its `spheres`, and `sum` adds every rank's counts in place (integers: the same
+/// numbers whatever the split).
+pub(crate) struct SharedCount<'a> {
+    pub(crate) spheres: std::ops::Range<usize>,
+    pub(crate) sum: &'a dyn Fn(&mut [u32]),
 }
 
 /// The bridged pairs with an end on sphere `s`, with whether it is their sphere i.

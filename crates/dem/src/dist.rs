@@ -399,6 +399,26 @@ pub(crate) fn share_search(comm: &dyn Comm, mine: Fresh) -> Fresh {
     fresh
 }
 
+/// Add every rank's `counts` (the same length on every rank) in place, counted in
+/// [`traffic`]: the parts of the fusion numbers each rank counted on its spheres.
+pub(crate) fn sum_counts(comm: &dyn Comm, counts: &mut [u32]) {
+    let t0 = Instant::now();
+    let mine: Vec<u8> = counts.iter().flat_map(|c| c.to_le_bytes()).collect();
+    let (mut all, mut at) = (Vec::new(), Vec::new());
+    let lens = vec![mine.len(); comm.size()];
+    let t1 = Instant::now();
+    comm.all_gather_into(&mine, Some(&lens), &mut all, &mut at);
+    let t2 = Instant::now();
+    let me = comm.rank();
+    for (rank, range) in at.iter().enumerate().filter(|(r, _)| *r != me) {
+        for (c, b) in counts.iter_mut().zip(all[range.clone()].chunks_exact(4)) {
+            *c += u32::from_le_bytes([b[0], b[1], b[2], b[3]]);
+        }
+        debug_assert_eq!(range.len(), mine.len(), "rank {rank} counted other bridges");
+    }
+    count(mine.len(), (t0, t1, t2, Instant::now()));
+}
+
 /// Count an exchange of `bytes` from this rank, timed at the start, after encoding,
 /// after the collectives and after decoding, in [`traffic`].
 fn count(bytes: usize, (t0, t1, t2, t3): (Instant, Instant, Instant, Instant)) {

@@ -9,7 +9,7 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::capillary::{BridgeRecord, Capillary, CapillarySettings, ChunkStage};
+use crate::capillary::{BridgeRecord, Capillary, CapillarySettings, ChunkStage, SharedCount};
 use crate::cell::Cell;
 use crate::contact::{self, ContactLaw, Dry, Geometry, PairBuffers};
 use crate::dist;
@@ -482,8 +482,21 @@ impl Simulation {
                 self.contact_sums = PairSums::total(&sums);
                 let t = self.timers.lap(Stage::Contact, t);
                 let (n_spheres, adjacency) = (state.len(), self.neighbours.adjacency());
-                self.capillary_sums =
-                    cap.finish(exact, parts, n_spheres, &self.pairs, buf, adjacency);
+                // A sample shared over ranks: each counts the fusion on its own spheres.
+                let sum = |counts: &mut [u32]| {
+                    if let Some(c) = &comm {
+                        dist::sum_counts(&**c, counts);
+                    }
+                };
+                let shared = comm.as_ref().zip(self.owner.as_ref()).map(|(c, o)| {
+                    let (first, end) = o.own_spheres(&**c);
+                    SharedCount {
+                        spheres: first..end,
+                        sum: &sum,
+                    }
+                });
+                let shape = (adjacency, shared);
+                self.capillary_sums = cap.finish(exact, parts, n_spheres, &self.pairs, buf, shape);
                 self.timers.lap(Stage::Capillary, t)
             }
         };

@@ -4,6 +4,8 @@
 //! their branch vectors from s, each δ being the filling angle on s. The fusion number
 //! m of a bridge counts its overlapping bridges on both of its spheres.
 
+use std::ops::Range;
+
 use glam::DVec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -132,6 +134,19 @@ impl FusionWorkspace {
     /// Fusion number m of every bridge (same order as `bridges`). Deterministic and
     /// parallel over spheres.
     pub fn compute(&mut self, n_spheres: usize, bridges: &[BridgeGeom]) -> &[u32] {
+        self.compute_part(n_spheres, bridges, 0..n_spheres)
+    }
+
+    /// The part of every bridge's fusion number m counted at its ends on the spheres
+    /// `spheres` (an end's overlaps are all on its own sphere, so the parts of a split
+    /// of the spheres add up to m, exactly). Only the geometry of the bridges with an
+    /// end there is read.
+    pub fn compute_part(
+        &mut self,
+        n_spheres: usize,
+        bridges: &[BridgeGeom],
+        spheres: Range<usize>,
+    ) -> &[u32] {
         // Counting sort of the 2·n_b ends by sphere (CSR).
         self.start.clear();
         self.start.resize(n_spheres + 1, 0);
@@ -165,15 +180,23 @@ impl FusionWorkspace {
         // overlaps of each with the other bridges' ends on its sphere, each pair of ends
         // tested once (the test is symmetric to the bit).
         let start = &self.start;
-        let spheres = fixed_bounds(n_spheres);
-        let bounds: Vec<u32> = spheres.iter().map(|&s| start[s as usize]).collect();
+        let chunks = fixed_bounds(n_spheres);
+        let bounds: Vec<u32> = chunks.iter().map(|&s| start[s as usize]).collect();
         split_at_bounds(&mut self.ends, &bounds)
             .into_par_iter()
             .enumerate()
             .for_each(|(c, ends)| {
-                ends.iter_mut().for_each(End::complete);
+                // The chunk's spheres among `spheres`, and their ends.
+                let lo = (chunks[c] as usize).max(spheres.start);
+                let hi = (chunks[c + 1] as usize).min(spheres.end);
+                if lo >= hi {
+                    return;
+                }
                 let first = bounds[c] as usize;
-                for s in spheres[c] as usize..spheres[c + 1] as usize {
+                ends[start[lo] as usize - first..start[hi] as usize - first]
+                    .iter_mut()
+                    .for_each(End::complete);
+                for s in lo..hi {
                     let on = start[s] as usize - first..start[s + 1] as usize - first;
                     for a in on.clone() {
                         for b in a + 1..on.end {
@@ -246,6 +269,37 @@ mod tests {
         let m = ws.compute(n, &above);
         assert_eq!(m.len(), 3 * 1331);
         assert!(m.iter().all(|&m| m == 8));
+    }
+
+    #[test]
+    fn parts_over_a_split_of_the_spheres_add_up_to_m() {
+        // Spheres split where no chunk is cut and where one is: the parts of the three
+        // ranges add up to the analytic m = 8, and a bridge with no end in a range gets
+        // nothing from it, whatever its geometry (here made meaningless).
+        let mut ws = FusionWorkspace::new();
+        let (n, above) = simple_cubic(11, 45.1f64.to_radians());
+        for cuts in [[0, 1024, 1024], [0, 700, 1100]] {
+            let mut total = vec![0; above.len()];
+            for k in 0..3 {
+                let part = cuts[k]..if k == 2 { n } else { cuts[k + 1] };
+                let mut bridges = above.clone();
+                for b in &mut bridges {
+                    if !part.contains(&(b.i as usize)) && !part.contains(&(b.j as usize)) {
+                        (b.delta_i, b.delta_j, b.normal) = (f64::NAN, f64::NAN, DVec3::ZERO);
+                    }
+                }
+                let m = ws.compute_part(n, &bridges, part.clone());
+                for (b, (t, &m)) in above.iter().zip(total.iter_mut().zip(m)) {
+                    let ends = [b.i, b.j]
+                        .iter()
+                        .filter(|&&s| part.contains(&(s as usize)))
+                        .count();
+                    assert!(m <= 4 * ends as u32, "{m} from {ends} ends");
+                    *t += m;
+                }
+            }
+            assert!(total.iter().all(|&m| m == 8), "{cuts:?}");
+        }
     }
 
     #[test]
