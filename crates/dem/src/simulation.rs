@@ -303,14 +303,17 @@ impl Simulation {
     /// the tangential springs advanced over `dt` and fusion numbers recounted when
     /// asked; returns the time stamp after them.
     ///
-    /// A sample shared over ranks (`dist`) has every rank evaluate its own chunks of
-    /// pairs and then exchange what every later stage reads: the sums, the bridges
-    /// formed and broken and the loads on each rank's own spheres every step; the normals and distances of the
-    /// bridges in the steps that count fusion numbers (`recount_fusion`, or a bridge
-    /// formed); the springs before a neighbour rebuild. With `complete` (the end of a
-    /// public call: snapshots, records and clones read every pair), every pair's load,
-    /// spring, normal and distance travels. The capillary caches never travel:
-    /// each rank refills those it reads (`Capillary::refresh`).
+    /// A sample shared over ranks (`dist`) has every rank search the pairs of its share
+    /// of the spheres at a neighbour rebuild (every rank's gathered: the whole list),
+    /// evaluate its own chunks of pairs and then exchange what every later stage reads:
+    /// the sums, the bridges formed and broken and the loads on each rank's own spheres
+    /// every step; the normals and distances of the bridges in the steps that count
+    /// fusion numbers (`recount_fusion`, or a bridge formed), and in a recount each
+    /// rank's part of every fusion number; the springs and every sphere before a
+    /// neighbour rebuild. With `complete` (the end of a public call: snapshots, records
+    /// and clones read every pair), every pair's load, spring, normal and distance
+    /// travels. The capillary caches never travel: each rank refills those it reads
+    /// (`Capillary::refresh`).
     fn interactions(&mut self, dt: f64, recount_fusion: bool, complete: bool) -> Instant {
         let t = Instant::now();
         let comm = dist::sample_comm();
@@ -343,15 +346,15 @@ impl Simulation {
             let flags = self.capillary.is_some();
             let capillary = &mut self.capillary;
             // A sample shared over ranks: each searches its share of the spheres.
-            let gather = |mine| match &comm {
-                Some(c) => dist::share_search(&**c, mine),
-                None => mine,
-            };
-            let shared = comm.as_ref().map(|c| SharedSearch {
-                rank: c.rank(),
-                size: c.size(),
-                gather: &gather,
-            });
+            let gather = comm.as_ref().map(|c| |mine| dist::share_search(&**c, mine));
+            let shared = comm
+                .as_ref()
+                .zip(gather.as_ref())
+                .map(|(c, g)| SharedSearch {
+                    rank: c.rank(),
+                    size: c.size(),
+                    gather: g,
+                });
             let rebuilt = self.neighbours.rebuild(
                 &mut self.state,
                 &self.cell,
@@ -483,16 +486,15 @@ impl Simulation {
                 let t = self.timers.lap(Stage::Contact, t);
                 let (n_spheres, adjacency) = (state.len(), self.neighbours.adjacency());
                 // A sample shared over ranks: each counts the fusion on its own spheres.
-                let sum = |counts: &mut [u32]| {
-                    if let Some(c) = &comm {
-                        dist::sum_counts(&**c, counts);
-                    }
-                };
-                let shared = comm.as_ref().zip(self.owner.as_ref()).map(|(c, o)| {
+                let sum = comm
+                    .as_ref()
+                    .map(|c| |counts: &mut [u32]| dist::sum_counts(&**c, counts));
+                let shared = comm.as_ref().zip(self.owner.as_ref()).zip(sum.as_ref());
+                let shared = shared.map(|((c, o), sum)| {
                     let (first, end) = o.own_spheres(&**c);
                     SharedCount {
                         spheres: first..end,
-                        sum: &sum,
+                        sum,
                     }
                 });
                 let shape = (adjacency, shared);
