@@ -156,6 +156,8 @@ fn an_interrupted_run_keeps_its_finished_states() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert!(summary["states_done"].as_u64().unwrap() >= records.len() as u64 - 1);
+    // One process without MPI: one rank.
+    assert_eq!(summary["run"]["ranks"], 1);
     assert!(out.join("config.toml").exists());
 }
 

@@ -113,6 +113,10 @@ fn a_wet_path_gives_the_same_states_on_one_to_four_ranks() {
             alone,
             "{ranks} ranks"
         );
+        // The run record says how it ran.
+        let summary = std::fs::read_to_string(tmp.path().join(&out).join("summary.json"));
+        let summary: serde_json::Value = serde_json::from_str(&summary.unwrap()).unwrap();
+        assert_eq!(summary["run"]["ranks"], ranks, "{out}/summary.json");
     }
 }
 

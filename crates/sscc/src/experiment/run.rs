@@ -26,8 +26,11 @@ pub struct RunInfo {
     pub version: &'static str,
     /// Random seed of the sample.
     pub seed: u64,
-    /// Worker threads.
+    /// Worker threads (of each rank).
     pub threads: usize,
+    /// MPI ranks sharing the sample (1: one process); every count gives the same
+    /// numbers.
+    pub ranks: usize,
     /// Where the configuration came from.
     pub source: String,
 }
@@ -235,10 +238,11 @@ pub fn comparable_toml(cfg: &Config) -> Result<String> {
 /// [`canonical_toml`], so the folder reproduces the run from anywhere.
 fn resolved_toml(cfg: &Config, info: &RunInfo) -> Result<String> {
     Ok(format!(
-        "{RESOLVED_HEADER}: `sscc run THIS_FILE` repeats it.\n# sscc {}, seed {}, {} thread(s), from {}\n{}",
+        "{RESOLVED_HEADER}: `sscc run THIS_FILE` repeats it.\n# sscc {}, seed {}, {} thread(s) × {} rank(s), from {}\n{}",
         info.version,
         info.seed,
         info.threads,
+        info.ranks,
         info.source,
         canonical_toml(cfg)?
     ))
@@ -260,6 +264,7 @@ fn run_info(cfg: &Config, source: &str) -> RunInfo {
         version: env!("CARGO_PKG_VERSION"),
         seed: cfg.sample.seed,
         threads: init_threads(cfg.output.threads),
+        ranks: dem::dist::sample_ranks(),
         source: source.to_string(),
     }
 }

@@ -135,6 +135,10 @@ fn confinement_config(cfg: &Config, sigma3: f64) -> Result<Config> {
 struct Resolved<'a> {
     source: &'a str,
     version: &'static str,
+    /// Worker threads of each rank.
+    threads: usize,
+    /// MPI ranks of the run (1: one process); every count gives the same numbers.
+    ranks: usize,
     #[serde(flatten)]
     config: &'a Config,
 }
@@ -162,6 +166,8 @@ pub fn execute<O: TriaxialObserver>(
     let resolved = toml::to_string_pretty(&Resolved {
         source,
         version: env!("CARGO_PKG_VERSION"),
+        threads,
+        ranks: dem::dist::sample_ranks(),
         config: cfg,
     })?;
     std::fs::write(out.join("config.toml"), resolved).context("writing config.toml")?;
