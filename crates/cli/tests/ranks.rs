@@ -147,8 +147,19 @@ fn a_triaxial_matrix_and_a_packing_are_the_same_on_one_to_three_ranks() {
         "1",
     ];
     let packed = |ranks: usize, file: &str| {
-        let args: Vec<&str> = pack.iter().copied().chain(["--out", file]).collect();
-        ok(sscc(ranks, tmp.path(), &args), file);
+        let args: Vec<&str> = pack
+            .iter()
+            .copied()
+            .chain(["--out", file, "--json"])
+            .collect();
+        let printed = String::from_utf8(ok(sscc(ranks, tmp.path(), &args), file).stdout).unwrap();
+        // Rank 0 alone prints: one JSON object, naming the file it wrote.
+        let objects: Vec<serde_json::Value> = serde_json::Deserializer::from_str(&printed)
+            .into_iter()
+            .collect::<Result<_, _>>()
+            .unwrap();
+        assert_eq!(objects.len(), 1, "{ranks} ranks printed {printed}");
+        assert_eq!(objects[0]["out"], file);
         std::fs::read_to_string(tmp.path().join(file)).unwrap()
     };
     let packing = packed(0, "alone.txt");

@@ -118,7 +118,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     sscc::limits::check_count("--threads", args.threads, sscc::limits::MAX_THREADS)
         .map_err(|e| input_error!("{e}"))?;
     if let Some(w) = sscc::limits::threads_warning("--threads", args.threads) {
-        eprintln!("warning: {w}");
+        crate::console::warn(&w);
     }
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(sscc::limits::capped_threads(args.threads))

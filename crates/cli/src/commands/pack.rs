@@ -171,7 +171,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(t) = args.threads {
         if let Some(w) = sscc::limits::threads_warning("--threads", t) {
-            eprintln!("warning: {w}");
+            crate::console::warn(&w);
         }
         pool = pool.num_threads(sscc::limits::capped_threads(t));
     }
@@ -206,6 +206,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let packed = pool.install(|| spec.pack(&mut bars))?;
     write_packing(&args.out, &packed.sim.packing().to_yade_text())?;
     let out = spec.summary(&packed, start.elapsed().as_secs_f64(), &args.out);
+    // An MPI rank but the first wrote a scratch copy and prints nothing (rank 0 does).
+    if crate::console::silent() {
+        return Ok(());
+    }
     if let Some(warning) = sscc::pack::unconverged_warning(&packed) {
         eprintln!("{warning}");
     }
