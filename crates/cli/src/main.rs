@@ -114,6 +114,11 @@ fn main() {
     #[cfg(not(feature = "mpi"))]
     let default_out = std::path::PathBuf::from(commands::run::DEFAULT_OUT);
     #[cfg(feature = "mpi")]
+    if ranks.copy_failed() {
+        ranks.finish(1);
+        std::process::exit(1);
+    }
+    #[cfg(feature = "mpi")]
     if !ranks.runs(&cli.command) {
         ranks.finish(0);
         return;

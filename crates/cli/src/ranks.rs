@@ -148,6 +148,8 @@ pub struct Ranks {
     size: usize,
     /// A rank but the first: its scratch folder.
     scratch: Option<PathBuf>,
+    /// A resumed run: a rank could not copy the folder to resume (every rank knows).
+    copy_failed: bool,
 }
 
 impl Ranks {
@@ -159,20 +161,27 @@ impl Ranks {
 }
 
 impl Ranks {
+    /// Whether a rank could not copy the run to resume (every rank stops, exit 1, before
+    /// any work).
+    pub fn copy_failed(&self) -> bool {
+        self.copy_failed
+    }
+
     /// Whether this process runs `command` (a command without DEM runs on rank 0 only).
     pub fn runs(&self, command: &Option<Command>) -> bool {
         self.rank == 0 || shares(command)
     }
 
     /// End MPI after the command ended with exit code `code`, and remove this rank's
-    /// scratch folder. Success, bad input (found by every rank alike, before any work)
-    /// and an agreed Ctrl-C end MPI on every rank; any other failure may be this
-    /// rank's alone, while the others wait for it: it aborts the whole job.
+    /// scratch folder. Success, bad input (found by every rank alike, before any work),
+    /// an agreed Ctrl-C and a failed copy of a run to resume end MPI on every rank; any
+    /// other failure may be this rank's alone, while the others wait for it: it aborts
+    /// the whole job.
     pub fn finish(mut self, code: i32) {
         if let Some(dir) = &self.scratch {
             let _ = std::fs::remove_dir_all(dir);
         }
-        if self.size > 1 && ![0, 2, 130].contains(&code) {
+        if self.size > 1 && !self.copy_failed && ![0, 2, 130].contains(&code) {
             World::comm().abort(code);
         }
         drop(self.universe.take());
@@ -208,19 +217,39 @@ pub fn start(cli: &mut Cli) -> Ranks {
         rank,
         size,
         scratch: None,
+        copy_failed: false,
     };
     if ranks.size < 2 || !shares(&cli.command) {
         return ranks;
     }
     let comm: Arc<dyn dem::dist::Comm> = Arc::new(World);
     dem::dist::share_samples(Some(comm.clone()));
+    let resuming = matches!(&cli.command, Some(Command::Run(a)) if a.resume.is_some());
     if rank == 0 {
         sscc::experiment::jobs::spread_over(Some((comm, Arc::new(World))), None);
+        if resuming {
+            // Rank 0 rewrites the folder as it resumes: not before the others copied it.
+            ranks.copy_failed = dem::dist::any_rank(false);
+            if ranks.copy_failed {
+                console::error(
+                    "error: another rank could not copy the run to resume (its error above); nothing was changed",
+                );
+            }
+        }
         return ranks;
     }
     console::silence(rank);
     let scratch = std::env::temp_dir().join(format!("sscc-rank-{rank}-{}", std::process::id()));
-    let out = relocate(&mut cli.command, &scratch);
+    let (out, copied) = relocate(&mut cli.command, &scratch);
+    if let Err(e) = &copied {
+        console::error_anywhere(&format!(
+            "error: copying the run to resume into {}: {e}",
+            scratch.display()
+        ));
+    }
+    if resuming {
+        ranks.copy_failed = dem::dist::any_rank(copied.is_err());
+    }
     if let Some(first) = out {
         sscc::experiment::jobs::spread_over(
             Some((comm, Arc::new(World))),
@@ -232,21 +261,25 @@ pub fn start(cli: &mut Cli) -> Ranks {
 }
 
 /// Point the output of `command` into `scratch` (a resumed run's folder copied there
-/// first); returns the output folder it had.
-fn relocate(command: &mut Option<Command>, scratch: &Path) -> Option<PathBuf> {
+/// first); returns the output folder it had, and whether the copy, if any, was made.
+fn relocate(
+    command: &mut Option<Command>,
+    scratch: &Path,
+) -> (Option<PathBuf>, std::io::Result<()>) {
     let moved = |out: &mut PathBuf| {
         let first = std::mem::replace(out, scratch.to_path_buf());
         Some(first)
     };
-    match command {
+    let mut copied = Ok(());
+    let out = match command {
         None => Some(PathBuf::from(crate::commands::run::DEFAULT_OUT)),
         Some(Command::Run(a)) => match &mut a.resume {
             Some(dir) => {
                 let first = dir.clone();
-                // The checkpoint and the finished states are read from a copy.
-                if sscc::experiment::jobs::copy_tree(&first, scratch).is_ok() {
-                    *dir = scratch.to_path_buf();
-                }
+                // The checkpoint and the finished states are read from a copy (this
+                // rank never writes into rank 0's folder).
+                copied = sscc::experiment::jobs::copy_tree(&first, scratch);
+                *dir = scratch.to_path_buf();
                 Some(first)
             }
             None => moved(&mut a.out),
@@ -261,5 +294,6 @@ fn relocate(command: &mut Option<Command>, scratch: &Path) -> Option<PathBuf> {
         Some(Command::Triaxial(a)) => moved(&mut a.out),
         Some(Command::Reproduce(a)) => moved(&mut a.out),
         Some(_) => None,
-    }
+    };
+    (out, copied)
 }

@@ -1,7 +1,7 @@
 //! Rank-count identity (the `mpi` feature, docs/distributed.md): the same inputs on 1
 //! to 4 MPI ranks (oversubscribed on a small machine) give the numbers of one process
-//! without `mpirun`, bit for bit, in every column but the wall times; bad input is
-//! reported once and every rank exits.
+//! without `mpirun`, bit for bit, in every column but the wall times, resumed runs
+//! included; bad input is reported once and every rank exits.
 #![cfg(feature = "mpi")]
 
 use std::path::{Path, PathBuf};
@@ -91,7 +91,7 @@ fn tables(dir: &Path) -> Vec<(PathBuf, Vec<Vec<String>>)> {
 }
 
 #[test]
-fn a_wet_path_gives_the_same_states_on_one_to_four_ranks() {
+fn a_wet_path_gives_the_same_states_on_one_to_four_ranks_and_resumed_on_two() {
     let _one = serial();
     let tmp = tempfile::tempdir().unwrap();
     let cfg = fixture("wet-3000.toml");
@@ -118,6 +118,35 @@ fn a_wet_path_gives_the_same_states_on_one_to_four_ranks() {
         let summary: serde_json::Value = serde_json::from_str(&summary.unwrap()).unwrap();
         assert_eq!(summary["run"]["ranks"], ranks, "{out}/summary.json");
     }
+    // Interrupted after its first state (one process, Ctrl-C) and resumed on two ranks:
+    // the uninterrupted states (rank 0 rewrites the folder once rank 1 has copied it).
+    let mut child = Command::new(SSCC)
+        .args(["run", cfg, "--out", "parts", "-q"])
+        .current_dir(tmp.path())
+        .spawn()
+        .unwrap();
+    let csv = tmp.path().join("parts/states.csv");
+    let start = std::time::Instant::now();
+    while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(start.elapsed().as_secs() < 300, "no state after 300 s");
+        if let Ok(Some(status)) = child.try_wait() {
+            panic!("the run ended before Ctrl-C: {status}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let pid = child.id().to_string();
+    assert!(
+        Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    assert_eq!(child.wait().unwrap().code(), Some(130), "Ctrl-C");
+    assert!(table(&csv).len() < alone.len(), "nothing left to resume");
+    let resume = ["run", cfg, "--resume", "parts", "-q"];
+    ok(sscc(2, tmp.path(), &resume), "resumed on 2 ranks");
+    assert_eq!(table(&csv), alone, "resumed on 2 ranks");
 }
 
 #[test]

@@ -378,16 +378,20 @@ fn move_folder(folder: &Path, here: &Path, first: &Path) -> Result<()> {
     Ok(())
 }
 
-/// Copy the folder `from` and everything in it to `to`.
+/// Copy the folder `from` and everything in it to `to`; an error names the file.
 pub fn copy_tree(from: &Path, to: &Path) -> std::io::Result<()> {
-    std::fs::create_dir_all(to)?;
-    for entry in std::fs::read_dir(from)? {
-        let entry = entry?;
-        let target = to.join(entry.file_name());
-        if entry.file_type()?.is_dir() {
-            copy_tree(&entry.path(), &target)?;
+    let named = |path: &Path| {
+        let path = path.display().to_string();
+        move |e: std::io::Error| std::io::Error::new(e.kind(), format!("{path}: {e}"))
+    };
+    std::fs::create_dir_all(to).map_err(named(to))?;
+    for entry in std::fs::read_dir(from).map_err(named(from))? {
+        let entry = entry.map_err(named(from))?;
+        let (source, target) = (entry.path(), to.join(entry.file_name()));
+        if entry.file_type().map_err(named(&source))?.is_dir() {
+            copy_tree(&source, &target)?;
         } else {
-            std::fs::copy(entry.path(), target)?;
+            std::fs::copy(&source, target).map_err(named(&source))?;
         }
     }
     Ok(())
