@@ -123,6 +123,7 @@ fn a_wet_path_gives_the_same_states_on_one_to_four_ranks_and_resumed_on_two() {
     let mut child = Command::new(SSCC)
         .args(["run", cfg, "--out", "parts", "-q"])
         .current_dir(tmp.path())
+        .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
     let csv = tmp.path().join("parts/states.csv");

@@ -28,6 +28,7 @@ pub mod wet_end;
 
 pub use records::BridgeRecord;
 
+use std::ops::Range;
 use std::sync::Arc;
 
 use bridge::PairScale;
@@ -37,7 +38,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::contact::{Geometry, PairBuffers, PairLoad, PairStage, gap_touches, touching};
 use crate::neighbours::{Adjacency, Pairs};
-use crate::par::split_at_bounds;
+use crate::par::{split_at_bounds, split_window};
 use crate::stress::{PairSums, SymmetricSums};
 use cache::{EMPTY, NO_TABLE, PairCache, PairTable, lerp, locate};
 use fusion::{BridgeGeom, FusionRule, FusionWorkspace, overlaps};
@@ -83,9 +84,12 @@ fn apply(load: &mut PairLoad, fp: f64, n: DVec3, d: f64, acc: &mut SymmetricSums
 #[derive(Debug)]
 pub(crate) struct Capillary {
     settings: CapillarySettings,
-    /// Per-pair caches, parallel to the pair list.
+    /// Per-pair caches of the pairs `window` (every pair in one process; a rank of a
+    /// sample shared over ranks keeps those of the pairs it evaluates, `crate::dist`):
+    /// `cache[k]` is pair `window.start + k`'s. Another pair's cache is filled when read.
     cache: Vec<PairCache>,
     tables: Vec<PairTable>,
+    window: Range<usize>,
     /// Fusion number per pair and its force factor F'/F (valid where bridged).
     fusion: Vec<u32>,
     factor: Vec<f64>,
@@ -245,6 +249,7 @@ impl Clone for Capillary {
             settings: self.settings.clone(),
             cache: self.cache.clone(),
             tables: self.tables.clone(),
+            window: self.window.clone(),
             fusion: self.fusion.clone(),
             factor: self.factor.clone(),
             recount: self.recount,
@@ -313,6 +318,7 @@ impl Capillary {
             },
             cache: vec![EMPTY; n],
             tables: vec![NO_TABLE; n],
+            window: 0..n,
             fusion: history.fusion,
             factor: history.factor,
             recount: history.recount,
@@ -327,6 +333,7 @@ impl Capillary {
             settings,
             cache: Vec::new(),
             tables: Vec::new(),
+            window: 0..0,
             fusion: Vec::new(),
             factor: Vec::new(),
             recount: true,
@@ -351,7 +358,7 @@ impl Capillary {
         let same_rule = old.rule == settings.rule;
         self.settings = settings;
         if !same_bridges {
-            self.invalidate(self.cache.len());
+            self.invalidate(self.fusion.len(), self.window.clone());
         } else if !same_rule {
             self.recount = true;
         }
@@ -374,19 +381,24 @@ impl Capillary {
         1.05 * d
     }
 
-    /// Start the capillary stage of a step on a list of `n_pairs` pairs (the caches are
-    /// dropped when the list is not theirs); returns whether the fusion numbers are
-    /// recounted in this step (`recount`, or caches dropped), in which case the bridge
-    /// forces are applied by [`Capillary::finish`], after the count.
-    pub(crate) fn begin(&mut self, n_pairs: usize, recount: bool) -> bool {
-        if self.cache.len() != n_pairs {
-            self.invalidate(n_pairs);
+    /// Start the capillary stage of a step on a list of `n_pairs` pairs whose pairs
+    /// `window` this process evaluates (all of them, but in a sample shared over ranks)
+    /// and keeps the caches of (the caches and fusion numbers are dropped when the list
+    /// is not theirs); returns whether the fusion numbers are recounted in this step
+    /// (`recount`, or caches dropped), in which case the bridge forces are applied by
+    /// [`Capillary::finish`], after the count.
+    pub(crate) fn begin(&mut self, n_pairs: usize, recount: bool, window: Range<usize>) -> bool {
+        if self.fusion.len() != n_pairs {
+            self.invalidate(n_pairs, window);
+        } else if self.window != window {
+            self.rewindow(window);
         }
         recount || self.recount
     }
 
     /// The capillary stage of each chunk of the pair list (`bounds`), to run inside the
-    /// contact pass ([`crate::contact::forces`]): it forms, keeps or breaks the bridges
+    /// contact pass ([`crate::contact::forces`]) on the chunks of the window of
+    /// [`Capillary::begin`] (the others get no caches): it forms, keeps or breaks the bridges
     /// of the pairs it is given, keeps their geometry in `normal`, `dist`, and, unless
     /// `exact` (see [`Capillary::begin`]), adds each bridge's F' (attractive, along −n on
     /// j) to its pair's force and its term to the capillary stress sums. Each bridge
@@ -408,8 +420,8 @@ impl Capillary {
         let at_contact = spec.segment(0.0);
         let parts = split_at_bounds(bridge, bounds)
             .into_iter()
-            .zip(split_at_bounds(&mut self.cache, bounds))
-            .zip(split_at_bounds(&mut self.tables, bounds))
+            .zip(split_window(&mut self.cache, bounds, &self.window))
+            .zip(split_window(&mut self.tables, bounds, &self.window))
             .zip(split_at_bounds(normal, bounds))
             .zip(split_at_bounds(dist, bounds));
         parts
@@ -442,17 +454,18 @@ impl Capillary {
     /// and the bridge forces applied; otherwise the bridges that a new bridge can change
     /// (itself and those sharing one of its spheres, found through `adjacency`) are
     /// counted (a new bridge needs its m; a broken one leaves its neighbours' m one too
-    /// high until the next recount). Returns the sums of the capillary stress
-    /// (1/V) Σ F'·|l| n⊗n (positive for attraction).
+    /// high until the next recount). Returns each chunk's sums of the capillary stress
+    /// (1/V) Σ F'·|l| n⊗n (positive for attraction); with `exact`, those of the chunks
+    /// of the window only (the forces of the others' bridges are not applied: a sample
+    /// shared over ranks exchanges them, the others' sums are zero here).
     pub(crate) fn finish(
         &mut self,
         exact: bool,
         parts: Vec<ChunkBridges>,
-        n_spheres: usize,
-        pairs: &Pairs,
+        (radius, pairs): (&[f64], &Pairs),
         buf: &mut PairBuffers,
         (adjacency, shared): (&Adjacency, Option<SharedCount>),
-    ) -> PairSums {
+    ) -> Vec<PairSums> {
         // An unbridged pair's force factor is 1, whatever its history, so the step of a
         // bridge's formation (which applies the factor before its count) does not
         // depend on how long its pair has been listed (and a trimmed list, which drops
@@ -466,34 +479,38 @@ impl Capillary {
                 .flat_map(|p| p.formed.iter().copied())
                 .collect();
             if !formed.is_empty() {
-                self.count_fusion_near(&formed, pairs, buf, adjacency);
+                self.count_fusion_near(&formed, (radius, pairs), buf, adjacency);
             }
-            let sums: Vec<PairSums> = parts.into_iter().map(|p| p.sums).collect();
-            return PairSums::total(&sums);
+            return parts.into_iter().map(|p| p.sums).collect();
         }
-        self.count_fusion(n_spheres, pairs, buf, shared);
+        self.count_fusion((radius, pairs), buf, shared);
         let spec = self.settings.table.spec();
-        let (factor, cache, bridge) = (&self.factor, &self.cache, &pairs.bridge);
+        let (factor, bridge) = (&self.factor, &pairs.bridge);
         let (normal, dist) = (&buf.normal, &buf.dist);
         let bounds = &pairs.chunk_start;
-        let sums: Vec<PairSums> = split_at_bounds(&mut buf.load, bounds)
+        let window = &self.window;
+        let kept = split_window(&mut self.cache, bounds, window);
+        (split_at_bounds(&mut buf.load, bounds), kept)
             .into_par_iter()
             .enumerate()
-            .map(|(c, force)| {
+            .map(|(c, (force, cache))| {
                 let base = bounds[c] as usize;
                 let mut acc = SymmetricSums::default();
-                for (k, f) in force.iter_mut().enumerate() {
+                if base < window.start || bounds[c + 1] as usize > window.end {
+                    return acc.to_pair_sums();
+                }
+                for ((k, f), pc) in force.iter_mut().enumerate().zip(cache.iter()) {
                     let p = base + k;
                     if bridge[p] {
-                        let (_, w) = locate(&cache[p], dist[p] - cache[p].rsum, spec);
-                        let fp = lerp(cache[p].force, w) * cache[p].scale;
+                        let (_, w) = locate(pc, dist[p] - pc.rsum, spec);
+                        let fp = lerp(pc.force, w) * pc.scale;
                         apply(f, fp * factor[p], normal[p], dist[p], &mut acc);
                     }
                 }
+                debug_assert_eq!(cache.len(), force.len());
                 acc.to_pair_sums()
             })
-            .collect();
-        PairSums::total(&sums)
+            .collect()
     }
 
     /// Count the fusion numbers that the bridges `formed` this step can change: their
@@ -504,7 +521,7 @@ impl Capillary {
     fn count_fusion_near(
         &mut self,
         formed: &[u32],
-        pairs: &Pairs,
+        (radius, pairs): (&[f64], &Pairs),
         buf: &PairBuffers,
         adjacency: &Adjacency,
     ) {
@@ -512,7 +529,7 @@ impl Capillary {
         let near = bridges_on_spheres_of(formed, pairs, adjacency);
         // Direction from the sphere and filling angle of pair p's end on side i or j.
         let end = |p: u32, on_i: bool| {
-            let (_, delta_i, delta_j) = self.evaluate(p as usize, buf.dist[p as usize]);
+            let (_, delta_i, delta_j) = self.evaluate(p as usize, buf.dist[p as usize], radius, pairs);
             let n = buf.normal[p as usize];
             if on_i { (n, delta_i) } else { (-n, delta_j) }
         };
@@ -548,11 +565,11 @@ impl Capillary {
     /// Recount the fusion number of every bridge.
     fn count_fusion(
         &mut self,
-        n_spheres: usize,
-        pairs: &Pairs,
+        (radius, pairs): (&[f64], &Pairs),
         buf: &PairBuffers,
         shared: Option<SharedCount>,
     ) {
+        let n_spheres = radius.len();
         let spheres = shared.as_ref().map_or(0..n_spheres, |s| s.spheres.clone());
         let here = |s: u32| spheres.contains(&(s as usize));
         let mut geoms = std::mem::take(&mut self.geoms);
@@ -568,7 +585,7 @@ impl Capillary {
             let (i, j) = (pairs.i[p], pairs.j[p]);
             // A bridge with no end here is only placed (its geometry is not read).
             let (delta_i, delta_j) = if here(i) || here(j) {
-                let (_, di, dj) = self.evaluate(p, buf.dist[p]);
+                let (_, di, dj) = self.evaluate(p, buf.dist[p], radius, pairs);
                 (di, dj)
             } else {
                 (0.0, 0.0)

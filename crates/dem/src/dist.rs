@@ -121,6 +121,19 @@ pub fn owned_chunks(bounds: &[u32], rank: usize, size: usize) -> Range<usize> {
     cut(rank)..cut(rank + 1)
 }
 
+/// The pairs of this process's [`owned_chunks`] of the chunk bounds `bounds` (every
+/// pair without `comm`).
+pub(crate) fn owned_pairs(comm: Option<&dyn Comm>, bounds: &[u32]) -> Range<usize> {
+    let at = |c: usize| bounds.get(c).map_or(0, |&b| b as usize);
+    match comm {
+        Some(c) if !bounds.is_empty() => {
+            let chunks = owned_chunks(bounds, c.rank(), c.size());
+            at(chunks.start)..at(chunks.end)
+        }
+        _ => 0..bounds.last().map_or(0, |&b| b as usize),
+    }
+}
+
 /// Bytes sent, messages and nanoseconds spent in the exchanges of this process: in
 /// all, encoding, in the collectives (waiting for slower ranks included), decoding.
 static SENT: AtomicU64 = AtomicU64::new(0);
@@ -242,21 +255,21 @@ pub(crate) struct WetShare<'a> {
 }
 
 /// After a contact pass in which each rank evaluated its [`owned_chunks`], give every
-/// rank what every later stage reads of every chunk: its sums and its pairs' `load`,
-/// and with `wet`, its bridges formed and broken (each rank sets the bridge flags of
-/// the others' pairs from them: a flag changes exactly when its pair's bridge forms or
-/// breaks). With `cross`, each rank gets only the loads its spheres need
-/// ([`share_cross`]); without, every pair's `load` travels. With `springs`, the pairs'
+/// rank what every later stage reads of every chunk: its sums and, given `load`, its
+/// pairs' loads ([`share_loads`] with `cross`; a step that applies the bridge forces
+/// after the pass shares them after that), and with `wet`, its bridges formed and
+/// broken (each rank sets the bridge flags of the others' pairs from them: a flag
+/// changes exactly when its pair's bridge forms or breaks). With `springs`, the pairs'
 /// springs `shear` travel too, and with `geometry`, the bridges' normals and distances
 /// (see [`share_pairs`] for when they must). Every rank then holds the arrays of a
-/// one-process pass that it reads; the capillary caches never travel (each rank
-/// refills those it reads, `Capillary::refresh`). The per-chunk parts travel as bytes
-/// in one all-gather, the per-pair arrays in place.
+/// one-process pass that it reads; the capillary caches never travel (each rank keeps
+/// those of its pairs and fills any other it reads). The per-chunk parts travel as
+/// bytes in one all-gather, the per-pair arrays in place.
 pub(crate) fn share_pass(
     comm: &dyn Comm,
     bounds: &[u32],
     sums: &mut [PairSums],
-    (shear, load): (&mut [DVec3], &mut [PairLoad]),
+    (shear, load): (&mut [DVec3], Option<&mut [PairLoad]>),
     mut wet: Option<WetShare>,
     cross: Option<&Ownership>,
     (springs, geometry): (bool, bool),
@@ -306,13 +319,51 @@ pub(crate) fn share_pass(
         }
         count(out.0.len(), (t0, t1, t2, Instant::now()));
     }
-    match cross {
-        Some(own) => share_cross(comm, own, load),
-        None => share_parts(comm, load_f64s(load), &pair_parts(bounds, size), 6),
+    if let Some(load) = load {
+        share_loads(comm, bounds, load, cross);
     }
     let shear = springs.then_some(shear);
     let geometry = wet.filter(|_| geometry).map(|w| (w.normal, w.dist));
     share_pairs(comm, bounds, shear, geometry);
+}
+
+/// Give each rank the loads of the pairs of [`owned_chunks`] (evaluated by their rank)
+/// that it reads: with `cross`, those on its own spheres ([`share_cross`]); without,
+/// every pair's.
+pub(crate) fn share_loads(
+    comm: &dyn Comm,
+    bounds: &[u32],
+    load: &mut [PairLoad],
+    cross: Option<&Ownership>,
+) {
+    match cross {
+        Some(own) => share_cross(comm, own, load),
+        None => share_parts(comm, load_f64s(load), &pair_parts(bounds, comm.size()), 6),
+    }
+}
+
+/// Give every rank every rank's sums of its [`owned_chunks`] (one all-gather).
+pub(crate) fn share_sums(comm: &dyn Comm, bounds: &[u32], sums: &mut [PairSums]) {
+    let (me, size) = (comm.rank(), comm.size());
+    let chunks: Vec<Range<usize>> = (0..size).map(|r| owned_chunks(bounds, r, size)).collect();
+    let lens: Vec<usize> = chunks.iter().map(|c| c.len() * SUMS_BYTES).collect();
+    let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
+    let Scratch { out, all, at, .. } = &mut *scratch;
+    let t0 = Instant::now();
+    out.0.clear();
+    for s in &sums[chunks[me].clone()] {
+        out.sums(s);
+    }
+    let t1 = Instant::now();
+    comm.all_gather_into(&out.0, Some(&lens), all, at);
+    let t2 = Instant::now();
+    for (rank, range) in at.iter().enumerate().filter(|(r, _)| *r != me) {
+        let mut r = Reader(&all[range.clone()]);
+        for c in chunks[rank].clone() {
+            sums[c] = r.sums();
+        }
+    }
+    count(out.0.len(), (t0, t1, t2, Instant::now()));
 }
 
 /// Give every rank the springs `shear` (with `geometry`, also the normals and

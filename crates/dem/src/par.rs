@@ -6,6 +6,8 @@
 //! (`neighbours::Pairs::chunk_start`): CHUNK pairs of the untrimmed list each, so
 //! trimming pairs that add nothing leaves every partial sum unchanged.
 
+use std::ops::Range;
+
 /// Number of spheres, or of untrimmed pairs, per parallel chunk.
 pub(crate) const CHUNK: usize = 1024;
 
@@ -26,6 +28,29 @@ pub(crate) fn split_at_bounds<'a, T>(v: &'a mut [T], bounds: &[u32]) -> Vec<&'a 
         .windows(2)
         .map(|w| {
             let (chunk, tail) = std::mem::take(&mut rest).split_at_mut((w[1] - w[0]) as usize);
+            rest = tail;
+            chunk
+        })
+        .collect()
+}
+
+/// [`split_at_bounds`] of `v`, which holds only the items `window` (a run of whole
+/// chunks): each chunk inside the window gets its part, every other chunk an empty
+/// slice.
+pub(crate) fn split_window<'a, T>(
+    v: &'a mut [T],
+    bounds: &[u32],
+    window: &Range<usize>,
+) -> Vec<&'a mut [T]> {
+    let mut rest = v;
+    bounds
+        .windows(2)
+        .map(|w| {
+            let (a, b) = (w[0] as usize, w[1] as usize);
+            if a < window.start || b > window.end {
+                return &mut [][..];
+            }
+            let (chunk, tail) = std::mem::take(&mut rest).split_at_mut(b - a);
             rest = tail;
             chunk
         })

@@ -363,7 +363,8 @@ impl Simulation {
                 shared,
                 |origin, pairs, state| {
                     if let Some(cap) = capillary {
-                        cap.remap(origin, pairs, &state.radius);
+                        let window = dist::owned_pairs(comm.as_deref(), &pairs.chunk_start);
+                        cap.remap(origin, pairs, &state.radius, window);
                     }
                 },
             );
@@ -409,7 +410,7 @@ impl Simulation {
                         &**c,
                         list.3,
                         &mut sums,
-                        (shear, load),
+                        (shear, Some(load)),
                         None,
                         owner.filter(|_| !complete),
                         (complete, false),
@@ -423,7 +424,8 @@ impl Simulation {
                 // The bridges are formed, broken and (but in a recount step) their
                 // forces applied inside the contact pass, pair by pair; the contact
                 // timer holds both.
-                let exact = cap.begin(list.0.len(), recount_fusion);
+                let window = dist::owned_pairs(comm.as_deref(), list.3);
+                let exact = cap.begin(list.0.len(), recount_fusion, window);
                 let stages = cap.chunk_stages(
                     &state.radius,
                     geometry,
@@ -446,7 +448,7 @@ impl Simulation {
                 );
                 let mut parts: Vec<_> = stages.into_iter().map(ChunkStage::done).collect();
                 if let Some(c) = &comm {
-                    // The fusion counts read every bridge's normal, distance and cache.
+                    // The fusion counts read every bridge's normal and distance.
                     let geometry = exact || complete;
                     let wet = dist::WetShare {
                         parts: &mut parts[..],
@@ -455,20 +457,19 @@ impl Simulation {
                         dist: &mut buf.dist[..],
                     };
                     let what = (complete, geometry);
+                    // A recount step applies the bridge forces after the count: the
+                    // loads travel then.
+                    let load = (!exact).then_some(&mut buf.load[..]);
                     dist::share_pass(
                         &**c,
                         list.3,
                         &mut sums,
-                        (shear, &mut buf.load),
+                        (shear, load),
                         Some(wet),
                         owner.filter(|_| !complete),
                         what,
                     );
-                    let at = |c: usize| list.3.get(c).map_or(0, |&b| b as usize);
-                    let evaluated = at(owned.start)..at(owned.end);
-                    if geometry {
-                        cap.refresh(evaluated, &state.radius, &self.pairs, &buf.dist, None);
-                    } else if parts.iter().any(|p| !p.formed().is_empty()) {
+                    if !geometry && parts.iter().any(|p| !p.formed().is_empty()) {
                         // Only the bridges near the new ones are counted.
                         let formed: Vec<u32> = parts
                             .iter()
@@ -478,13 +479,11 @@ impl Simulation {
                         let read = Capillary::read_near(&formed, &self.pairs, adjacency);
                         let g = (&mut buf.normal[..], &mut buf.dist[..]);
                         dist::share_listed(&**c, list.3, &read, g);
-                        let (radius, listed) = (&state.radius, Some(&read[..]));
-                        cap.refresh(evaluated, radius, &self.pairs, &buf.dist, listed);
                     }
                 }
                 self.contact_sums = PairSums::total(&sums);
                 let t = self.timers.lap(Stage::Contact, t);
-                let (n_spheres, adjacency) = (state.len(), self.neighbours.adjacency());
+                let adjacency = self.neighbours.adjacency();
                 // A sample shared over ranks: each counts the fusion on its own spheres.
                 let sum = comm
                     .as_ref()
@@ -498,7 +497,16 @@ impl Simulation {
                     }
                 });
                 let shape = (adjacency, shared);
-                self.capillary_sums = cap.finish(exact, parts, n_spheres, &self.pairs, buf, shape);
+                let list = (&state.radius[..], &self.pairs);
+                let mut sums = cap.finish(exact, parts, list, buf, shape);
+                if let Some(c) = comm.as_ref().filter(|_| exact) {
+                    // Each rank applied the forces of its own pairs' bridges.
+                    let bounds = &self.pairs.chunk_start;
+                    dist::share_sums(&**c, bounds, &mut sums);
+                    let cross = self.owner.as_ref().filter(|_| !complete);
+                    dist::share_loads(&**c, bounds, &mut buf.load, cross);
+                }
+                self.capillary_sums = PairSums::total(&sums);
                 self.timers.lap(Stage::Capillary, t)
             }
         };

@@ -2,6 +2,8 @@
 //! two s nodes around each pair's gap (docs/physics.md §2.11), carried over neighbour
 //! rebuilds and dropped when the suction changes.
 
+use std::ops::Range;
+
 use rayon::prelude::*;
 
 use super::Capillary;
@@ -68,42 +70,54 @@ pub(super) fn lerp(v: [f64; 2], w: f64) -> f64 {
 }
 
 impl Capillary {
-    /// Carry the per-pair caches over to the rebuilt pair list `pairs`: `origin` gives
-    /// each new pair's index in the old list (`u32::MAX` for a new pair, which starts
-    /// empty); which sphere is the smaller one is re-read, as renumbering may swap i, j.
-    pub(crate) fn remap(&mut self, origin: &[u32], pairs: &Pairs, radius: &[f64]) {
-        let len = self.cache.len();
+    /// Carry the per-pair caches over to the rebuilt pair list `pairs`, keeping those
+    /// of the pairs `window` (see [`Capillary::begin`]): `origin` gives each new pair's
+    /// index in the old list (`u32::MAX` for a new pair, which starts empty, as does one
+    /// whose cache this rank did not keep); which sphere is the smaller one is re-read,
+    /// as renumbering may swap i, j.
+    pub(crate) fn remap(
+        &mut self,
+        origin: &[u32],
+        pairs: &Pairs,
+        radius: &[f64],
+        window: Range<usize>,
+    ) {
+        let len = self.fusion.len();
         if len == 0 || origin.iter().any(|&o| o != u32::MAX && o as usize >= len) {
-            self.invalidate(origin.len());
+            self.invalidate(origin.len(), window);
             return;
         }
-        fn pick<T: Copy + Send + Sync>(old: &[T], origin: &[u32], empty: T) -> Vec<T> {
+        /// `old[o - from]` for each `o` of `origin` in `from..from + old.len()`, `empty`
+        /// for any other.
+        fn pick<T: Copy + Send + Sync>(old: &[T], from: usize, origin: &[u32], empty: T) -> Vec<T> {
             origin
                 .par_iter()
-                .map(|&o| {
-                    if o == u32::MAX {
-                        empty
-                    } else {
-                        old[o as usize]
-                    }
+                .map(|&o| match (o as usize).checked_sub(from) {
+                    Some(k) if o != u32::MAX && k < old.len() => old[k],
+                    _ => empty,
                 })
                 .collect()
         }
-        self.cache = pick(&self.cache, origin, EMPTY);
-        self.tables = pick(&self.tables, origin, NO_TABLE);
-        self.fusion = pick(&self.fusion, origin, 0);
-        self.factor = pick(&self.factor, origin, 1.0);
-        (&mut self.tables, &pairs.i, &pairs.j)
+        let (from, mine) = (self.window.start, &origin[window.clone()]);
+        self.cache = pick(&self.cache, from, mine, EMPTY);
+        self.tables = pick(&self.tables, from, mine, NO_TABLE);
+        self.fusion = pick(&self.fusion, 0, origin, 0);
+        self.factor = pick(&self.factor, 0, origin, 1.0);
+        let (i, j) = (&pairs.i[window.clone()], &pairs.j[window.clone()]);
+        (&mut self.tables, i, j)
             .into_par_iter()
             .for_each(|(t, &i, &j)| t.i_small = radius[i as usize] <= radius[j as usize]);
+        self.window = window;
     }
 
-    /// Drop the per-pair caches (new pair list or new suction).
-    pub(crate) fn invalidate(&mut self, n_pairs: usize) {
+    /// Drop the per-pair caches and fusion numbers (new pair list or new suction): for a
+    /// list of `n_pairs` pairs, caches kept for the pairs `window`.
+    pub(crate) fn invalidate(&mut self, n_pairs: usize, window: Range<usize>) {
         self.cache.clear();
-        self.cache.resize(n_pairs, EMPTY);
+        self.cache.resize(window.len(), EMPTY);
         self.tables.clear();
-        self.tables.resize(n_pairs, NO_TABLE);
+        self.tables.resize(window.len(), NO_TABLE);
+        self.window = window;
         self.fusion.clear();
         self.fusion.resize(n_pairs, 0);
         self.factor.clear();
@@ -111,11 +125,45 @@ impl Capillary {
         self.recount = true;
     }
 
+    /// Keep the caches of the pairs `window` from now on (those of the pairs it shares
+    /// with the last window carried over, the others empty).
+    pub(super) fn rewindow(&mut self, window: Range<usize>) {
+        let mut cache = vec![EMPTY; window.len()];
+        let mut tables = vec![NO_TABLE; window.len()];
+        let old = self.window.clone();
+        let both = window.start.max(old.start)..window.end.min(old.end);
+        if !both.is_empty() {
+            let (new, was) = (both.start - window.start, both.start - old.start);
+            cache[new..new + both.len()].copy_from_slice(&self.cache[was..was + both.len()]);
+            tables[new..new + both.len()].copy_from_slice(&self.tables[was..was + both.len()]);
+        }
+        (self.cache, self.tables, self.window) = (cache, tables, window);
+    }
+
+    /// The cache of bridged pair `p` at centre distance `d`, at the s segment of its
+    /// gap: the one kept when `p` is in the window, else filled from the radii of its
+    /// spheres (`radius`): the same values, a cache being a pure function of the pair's
+    /// radii, the settings and the segment.
+    fn cache_of(&self, p: usize, d: f64, radius: &[f64], pairs: &Pairs) -> (PairCache, PairTable) {
+        let kept = (p.checked_sub(self.window.start))
+            .filter(|&k| k < self.cache.len() && !self.cache[k].rupt.is_nan());
+        let (mut pc, mut pt) = match kept {
+            Some(k) => (self.cache[k], self.tables[k]),
+            None => {
+                let (ri, rj) = (radius[pairs.i[p] as usize], radius[pairs.j[p] as usize]);
+                Capillary::fill(&self.settings, ri, rj)
+            }
+        };
+        let (node, _) = locate(&pc, d - pc.rsum, self.settings.table.spec());
+        Capillary::at_node(&self.settings, &mut pc, &mut pt, node);
+        (pc, pt)
+    }
+
     /// Raw force F (N) and filling angles on i and j of bridged pair `p` at centre
-    /// distance `d`.
-    pub(super) fn evaluate(&self, p: usize, d: f64) -> (f64, f64, f64) {
-        let (pc, pt) = (&self.cache[p], &self.tables[p]);
-        let (_, w) = locate(pc, d - pc.rsum, self.settings.table.spec());
+    /// distance `d` (the spheres' radii `radius`).
+    pub(super) fn evaluate(&self, p: usize, d: f64, radius: &[f64], pairs: &Pairs) -> (f64, f64, f64) {
+        let (pc, pt) = self.cache_of(p, d, radius, pairs);
+        let (_, w) = locate(&pc, d - pc.rsum, self.settings.table.spec());
         let (d1, d2) = (lerp(pt.delta[0], w), lerp(pt.delta[1], w));
         let f = lerp(pc.force, w) * pc.scale;
         if pt.i_small { (f, d1, d2) } else { (f, d2, d1) }

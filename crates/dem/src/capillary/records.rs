@@ -38,7 +38,7 @@ pub struct BridgeRecord {
 impl Capillary {
     /// Number of current bridges: the length of [`Capillary::records`].
     pub(crate) fn count(&self, pairs: &Pairs) -> usize {
-        let n = pairs.len().min(self.cache.len());
+        let n = pairs.len().min(self.fusion.len());
         pairs.bridge[..n].iter().filter(|&&b| b).count()
     }
 
@@ -50,7 +50,7 @@ impl Capillary {
         buf: &PairBuffers,
     ) -> Vec<BridgeRecord> {
         let s = &self.settings;
-        (0..pairs.len().min(self.cache.len()))
+        (0..pairs.len().min(self.fusion.len()))
             .filter(|&p| pairs.bridge[p])
             .map(|p| {
                 let (i, j) = (pairs.i[p], pairs.j[p]);
@@ -62,7 +62,7 @@ impl Capillary {
                     .lookup(sc.r, sc.u_star, sc.length_star((d - ri - rj).max(0.0)))
                     .map_or(0.0, |b| sc.volume(b.volume_star));
                 let m = self.fusion[p];
-                let (force_raw, delta_i, delta_j) = self.evaluate(p, d);
+                let (force_raw, delta_i, delta_j) = self.evaluate(p, d, &state.radius, pairs);
                 BridgeRecord {
                     i,
                     j,
