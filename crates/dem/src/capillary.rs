@@ -529,7 +529,8 @@ impl Capillary {
         let near = bridges_on_spheres_of(formed, pairs, adjacency);
         // Direction from the sphere and filling angle of pair p's end on side i or j.
         let end = |p: u32, on_i: bool| {
-            let (_, delta_i, delta_j) = self.evaluate(p as usize, buf.dist[p as usize], radius, pairs);
+            let (_, delta_i, delta_j) =
+                self.evaluate(p as usize, buf.dist[p as usize], radius, pairs);
             let n = buf.normal[p as usize];
             if on_i { (n, delta_i) } else { (-n, delta_j) }
         };

@@ -599,34 +599,76 @@ impl Ownership {
 /// Give this rank the loads of the other ranks' pairs that touch its spheres
 /// ([`Ownership`]), one send-receive round per other rank, counted in [`traffic`].
 pub(crate) fn share_cross(comm: &dyn Comm, own: &Ownership, load: &mut [PairLoad]) {
+    let put = |load: &&mut [PairLoad], p: usize, out: &mut Vec<f64>| {
+        out.extend(load[p].force.to_array());
+        out.extend(load[p].moment.to_array());
+    };
+    let get = |load: &mut &mut [PairLoad], p: usize, v: &[f64]| {
+        load[p] = PairLoad {
+            force: DVec3::new(v[0], v[1], v[2]),
+            moment: DVec3::new(v[3], v[4], v[5]),
+        };
+    };
+    let received = cross_values(comm, own, 6, (load, put, get));
+    LOADS.fetch_add(received as u64, Ordering::Relaxed);
+}
+
+/// Give this rank the normals and distances of the other ranks' pairs that touch its
+/// spheres ([`Ownership`]): the bridges a fusion recount on its spheres reads.
+pub(crate) fn share_cross_geometry(
+    comm: &dyn Comm,
+    own: &Ownership,
+    geometry: (&mut [DVec3], &mut [f64]),
+) {
+    type Geometry<'a> = (&'a mut [DVec3], &'a mut [f64]);
+    let put = |(normal, dist): &Geometry, p: usize, out: &mut Vec<f64>| {
+        out.extend(normal[p].to_array());
+        out.push(dist[p]);
+    };
+    let get = |(normal, dist): &mut Geometry, p: usize, v: &[f64]| {
+        (normal[p], dist[p]) = (DVec3::new(v[0], v[1], v[2]), v[3]);
+    };
+    cross_values(comm, own, 4, (geometry, put, get));
+}
+
+/// One send-receive round per other rank: the `width` values `put` writes from `data`
+/// for each pair this rank evaluates that the other's spheres need, read back into
+/// `data` by `get` for each pair it receives ([`Ownership`]'s lists), counted in
+/// [`traffic`]; returns the pairs received.
+fn cross_values<T>(
+    comm: &dyn Comm,
+    own: &Ownership,
+    width: usize,
+    (mut data, put, get): (
+        T,
+        impl Fn(&T, usize, &mut Vec<f64>),
+        impl Fn(&mut T, usize, &[f64]),
+    ),
+) -> usize {
     let (me, size) = (comm.rank(), comm.size());
     let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
     let Scratch { send, recv, .. } = &mut *scratch;
     let t0 = Instant::now();
-    let mut sent = 0;
+    let (mut sent, mut received) = (0, 0);
     for k in 1..size {
         let (to, from) = ((me + k) % size, (me + size - k) % size);
-        // One value more than the loads: no message is empty.
+        // One value more than the pairs': no message is empty.
         send.clear();
         for &p in &own.send[to] {
-            let l = load[p as usize];
-            send.extend(l.force.to_array());
-            send.extend(l.moment.to_array());
+            put(&data, p as usize, send);
         }
         send.push(0.0);
-        recv.resize(own.recv[from].len() * 6 + 1, 0.0);
+        recv.resize(own.recv[from].len() * width + 1, 0.0);
         comm.send_receive(to, send, from, recv);
-        for (&p, v) in own.recv[from].iter().zip(recv.chunks_exact(6)) {
-            load[p as usize] = PairLoad {
-                force: DVec3::new(v[0], v[1], v[2]),
-                moment: DVec3::new(v[3], v[4], v[5]),
-            };
+        for (&p, v) in own.recv[from].iter().zip(recv.chunks_exact(width)) {
+            get(&mut data, p as usize, v);
         }
         sent += send.len() * 8;
-        LOADS.fetch_add(own.recv[from].len() as u64, Ordering::Relaxed);
+        received += own.recv[from].len();
     }
     let t1 = Instant::now();
     count(sent, (t0, t0, t1, t1));
+    received
 }
 
 /// Give every rank every rank's integrated spheres ([`Ownership`]) in place: each of

@@ -448,8 +448,9 @@ impl Simulation {
                 );
                 let mut parts: Vec<_> = stages.into_iter().map(ChunkStage::done).collect();
                 if let Some(c) = &comm {
-                    // The fusion counts read every bridge's normal and distance.
-                    let geometry = exact || complete;
+                    // Records read every bridge's normal and distance; a recount on a
+                    // rank's spheres those of its own and its crossing pairs.
+                    let geometry = complete;
                     let wet = dist::WetShare {
                         parts: &mut parts[..],
                         bridge: &mut self.pairs.bridge[..],
@@ -469,7 +470,10 @@ impl Simulation {
                         owner.filter(|_| !complete),
                         what,
                     );
-                    if !geometry && parts.iter().any(|p| !p.formed().is_empty()) {
+                    if exact && !complete {
+                        let g = (&mut buf.normal[..], &mut buf.dist[..]);
+                        dist::share_cross_geometry(&**c, self.owner.as_ref().expect("owner"), g);
+                    } else if !exact && !complete && parts.iter().any(|p| !p.formed().is_empty()) {
                         // Only the bridges near the new ones are counted.
                         let formed: Vec<u32> = parts
                             .iter()

@@ -161,7 +161,13 @@ impl Capillary {
 
     /// Raw force F (N) and filling angles on i and j of bridged pair `p` at centre
     /// distance `d` (the spheres' radii `radius`).
-    pub(super) fn evaluate(&self, p: usize, d: f64, radius: &[f64], pairs: &Pairs) -> (f64, f64, f64) {
+    pub(super) fn evaluate(
+        &self,
+        p: usize,
+        d: f64,
+        radius: &[f64],
+        pairs: &Pairs,
+    ) -> (f64, f64, f64) {
         let (pc, pt) = self.cache_of(p, d, radius, pairs);
         let (_, w) = locate(&pc, d - pc.rsum, self.settings.table.spec());
         let (d1, d2) = (lerp(pt.delta[0], w), lerp(pt.delta[1], w));
