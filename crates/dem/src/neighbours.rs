@@ -24,7 +24,7 @@
 
 use std::ops::Range;
 
-use glam::DVec3;
+use glam::{DVec3, IVec3};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -273,8 +273,17 @@ impl Neighbours {
         let n = state.len();
         // The old adjacency is not needed here: its memory is free for the new list.
         self.adjacency = Adjacency::default();
-        translate_shifts(pairs, &state.pos, cell);
-        state.pos.par_iter_mut().for_each(|x| *x = cell.wrap(*x).0);
+        // Wrapped in place; the periods removed from each sphere are kept until the old
+        // pairs' shifts are translated.
+        let images: Vec<IVec3> = (state.pos.par_iter_mut())
+            .map(|x| {
+                let (wrapped, images) = cell.wrap(*x);
+                *x = wrapped;
+                images
+            })
+            .collect();
+        translate_shifts(pairs, &images);
+        drop(images);
         let order = sort.then(|| {
             let perm = order::morton_order(&state.pos, cell.size, 2.0 * self.r_max);
             state.permute(&perm);
@@ -608,16 +617,15 @@ fn drop_far_unbridged(fresh: &mut Fresh, origin: &mut Vec<u32>, old_bridge: &[bo
 /// translation of an old pair's shift that does not fit in `i8`.
 const NO_SHIFT: [i8; 3] = [i8::MIN; 3];
 
-/// Translate the old pairs' shifts by the periods that wrapping the centres `pos` into
-/// the cell will remove: s + w_j − w_i (x = wrapped + w∘L), so that they compare with
-/// the new list's. Computed before the wrap, so that no per-sphere image array is kept
-/// through the rebuild. A shift that does not fit (a sphere that travelled a hundred
+/// Translate the old pairs' shifts by the periods `images` that wrapping each centre
+/// into the cell removed: s + w_j − w_i (x = wrapped + w∘L), so that they compare with
+/// the new list's. A shift that does not fit (a sphere that travelled a hundred
 /// periods) becomes [`NO_SHIFT`] and matches no new pair.
-fn translate_shifts(pairs: &mut Pairs, pos: &[DVec3], cell: &Cell) {
+fn translate_shifts(pairs: &mut Pairs, images: &[IVec3]) {
     (&pairs.i, &pairs.j, &mut pairs.shift)
         .into_par_iter()
         .for_each(|(&i, &j, s)| {
-            let (wi, wj) = (cell.wrap(pos[i as usize]).1, cell.wrap(pos[j as usize]).1);
+            let (wi, wj) = (images[i as usize], images[j as usize]);
             let t = [0, 1, 2].map(|k| i8::try_from(s[k] as i32 + wj[k] - wi[k]).ok());
             *s = match t {
                 [Some(x), Some(y), Some(z)] => [x, y, z],
