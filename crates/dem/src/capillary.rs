@@ -572,40 +572,59 @@ impl Capillary {
     ) {
         let n_spheres = radius.len();
         let spheres = shared.as_ref().map_or(0..n_spheres, |s| s.spheres.clone());
-        let here = |s: u32| spheres.contains(&(s as usize));
-        let mut geoms = std::mem::take(&mut self.geoms);
-        geoms.clear();
+        let here = |p: u32| {
+            let (i, j) = (pairs.i[p as usize] as usize, pairs.j[p as usize] as usize);
+            spheres.contains(&i) || spheres.contains(&j)
+        };
         self.geom_pairs.clear();
         self.geom_pairs.par_extend(
             (0..pairs.len() as u32)
                 .into_par_iter()
                 .filter(|&p| pairs.bridge[p as usize]),
         );
-        geoms.par_extend(self.geom_pairs.par_iter().map(|&p| {
+        // Shared: only the bridges with an end on this rank's spheres are placed (their
+        // positions in `geom_pairs`); one process places every bridge.
+        let placed: Option<Vec<u32>> = shared.as_ref().map(|_| {
+            let all = &self.geom_pairs;
+            (0..all.len() as u32)
+                .into_par_iter()
+                .filter(|&k| here(all[k as usize]))
+                .collect()
+        });
+        let mut geoms = std::mem::take(&mut self.geoms);
+        geoms.clear();
+        let geom = |p: u32| {
             let p = p as usize;
-            let (i, j) = (pairs.i[p], pairs.j[p]);
-            // A bridge with no end here is only placed (its geometry is not read).
-            let (delta_i, delta_j) = if here(i) || here(j) {
-                let (_, di, dj) = self.evaluate(p, buf.dist[p], radius, pairs);
-                (di, dj)
-            } else {
-                (0.0, 0.0)
-            };
+            let (_, delta_i, delta_j) = self.evaluate(p, buf.dist[p], radius, pairs);
             BridgeGeom {
-                i,
-                j,
+                i: pairs.i[p],
+                j: pairs.j[p],
                 normal: buf.normal[p],
                 delta_i,
                 delta_j,
             }
-        }));
-        let mut counted = self
-            .workspace
-            .compute_part(n_spheres, &geoms, spheres)
-            .to_vec();
-        if let Some(s) = &shared {
-            (s.sum)(&mut counted);
+        };
+        match &placed {
+            Some(placed) => geoms.par_extend(
+                placed
+                    .par_iter()
+                    .map(|&k| geom(self.geom_pairs[k as usize])),
+            ),
+            None => geoms.par_extend(self.geom_pairs.par_iter().map(|&p| geom(p))),
         }
+        let parts = self.workspace.compute_part(n_spheres, &geoms, spheres);
+        let counted = match (&shared, &placed) {
+            (Some(s), Some(placed)) => {
+                // Every rank's parts, bridge by bridge in `geom_pairs` order, added.
+                let mut all = vec![0; self.geom_pairs.len()];
+                for (&k, &m) in placed.iter().zip(parts) {
+                    all[k as usize] = m;
+                }
+                (s.sum)(&mut all);
+                all
+            }
+            _ => parts.to_vec(),
+        };
         for (&p, &m) in self.geom_pairs.iter().zip(&counted) {
             self.fusion[p as usize] = m;
             self.factor[p as usize] = self.settings.rule.factor(m);
