@@ -9,8 +9,9 @@
 //! pairs on another rank's spheres (`share_cross`) and the halo, the advanced spheres
 //! that another rank's pairs read (`share_halo`); every advanced sphere (`share_motion`),
 //! the springs, the bridges' normals and distances only in the steps that read them
-//! (`share_pairs`, `share_listed`); the capillary caches never (each rank refills those
-//! it reads). Each rank then holds exactly the arrays one process would
+//! (`share_pairs`, `share_listed`, `share_cross_geometry`); the capillary caches never
+//! (each rank keeps those of its own pairs and fills any other it reads). Each rank
+//! then holds exactly the arrays one process would
 //! have computed wherever they are read, and all of them between two calls of
 //! `Simulation::run`. The per-chunk sums are added in chunk order as in one
 //! process: the numbers are those of the one-process run, bit for bit, whatever the

@@ -307,13 +307,14 @@ impl Simulation {
     /// of the spheres at a neighbour rebuild (every rank's gathered: the whole list),
     /// evaluate its own chunks of pairs and then exchange what every later stage reads:
     /// the sums, the bridges formed and broken and the loads on each rank's own spheres
-    /// every step; the normals and distances of the bridges in the steps that count
-    /// fusion numbers (`recount_fusion`, or a bridge formed), and in a recount each
-    /// rank's part of every fusion number; the springs and every sphere before a
-    /// neighbour rebuild. With `complete` (the end of a public call: snapshots, records
-    /// and clones read every pair), every pair's load, spring, normal and distance
-    /// travels. The capillary caches never travel: each rank refills those it reads
-    /// (`Capillary::refresh`).
+    /// every step; in a recount (`recount_fusion`) the normals and distances of the
+    /// crossing pairs, each rank's part of every fusion number, then the capillary sums
+    /// and the loads (each rank applies its own pairs' bridge forces); in a step that
+    /// forms bridges the normals and distances of those near them; the springs and every
+    /// sphere before a neighbour rebuild. With `complete` (the end of a public call:
+    /// snapshots, records and clones read every pair), every pair's load, spring, normal
+    /// and distance travels. The capillary caches never travel: each rank keeps those of
+    /// its own pairs and fills any other it reads.
     fn interactions(&mut self, dt: f64, recount_fusion: bool, complete: bool) -> Instant {
         let t = Instant::now();
         let comm = dist::sample_comm();
