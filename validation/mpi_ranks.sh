@@ -37,7 +37,7 @@ label, size, wet, th, load, bench = sys.argv[1:]
 d = json.load(open(bench))
 x = d.get("exchange", {})
 print(json.dumps({
-    "code": label, "size": size, "wet": wet == "1", "threads": int(th), "load": float(load),
+    "code": label, "size": size, "wet": wet == "1", "threads": d.get("threads", int(th)), "load": float(load),
     "rate": d["particle_steps_per_second"], "ranks": d.get("ranks", 1),
     "exchange_bytes_per_step": x.get("bytes_per_step"), "exchanges_per_step": x.get("messages_per_step"),
     "halo_spheres_per_step": x.get("halo_spheres_per_step"),
@@ -79,7 +79,8 @@ for round in $(seq "$ROUNDS"); do
             sscc_run threads "$size" "$wet" 2 "$BIN"
             sscc_run ranks "$size" "$wet" 1 "${MPIRUN[@]}" -n 1 "$MPIBIN"
             sscc_run ranks "$size" "$wet" 1 "${MPIRUN[@]}" -n 2 "$MPIBIN"
-            sscc_run ranks "$size" "$wet" 2 "${MPIRUN[@]}" -n 2 "$MPIBIN"
+            # mpirun binds each rank to one core by default: unbound, each may run two.
+            sscc_run ranks "$size" "$wet" 2 "${MPIRUN[@]}" --bind-to none -n 2 "$MPIBIN"
         done
         liggghts_run "$size" 1
         liggghts_run "$size" 2

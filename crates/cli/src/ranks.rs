@@ -222,6 +222,9 @@ pub fn start(cli: &mut Cli) -> Ranks {
     if ranks.size < 2 || !shares(&cli.command) {
         return ranks;
     }
+    // The ranks on this machine share its cores: each defaults to its share as threads.
+    let here = World::comm().split_shared(rank as i32).size();
+    sscc::limits::share_cores(here as usize);
     let comm: Arc<dyn dem::dist::Comm> = Arc::new(World);
     dem::dist::share_samples(Some(comm.clone()));
     let resuming = matches!(&cli.command, Some(Command::Run(a)) if a.resume.is_some());

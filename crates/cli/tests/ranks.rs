@@ -24,6 +24,11 @@ fn fixture(name: &str) -> PathBuf {
 
 /// `sscc ARGS` in `dir`, on `ranks` MPI ranks (0: one process without `mpirun`).
 fn sscc(ranks: usize, dir: &Path, args: &[&str]) -> Output {
+    mpirun(ranks, &[], dir, args)
+}
+
+/// [`sscc`] with `mpirun`'s own options `options` too.
+fn mpirun(ranks: usize, options: &[&str], dir: &Path, args: &[&str]) -> Output {
     let mut cmd = if ranks == 0 {
         Command::new(SSCC)
     } else {
@@ -31,6 +36,7 @@ fn sscc(ranks: usize, dir: &Path, args: &[&str]) -> Output {
         // A hang fails the test instead of stopping CI.
         c.args(["--allow-run-as-root", "--oversubscribe", "--timeout", "400"])
             .args(["--mca", "mpi_yield_when_idle", "1"])
+            .args(options)
             .args(["-n", &ranks.to_string(), SSCC]);
         c
     };
@@ -118,6 +124,22 @@ fn a_wet_path_gives_the_same_states_on_one_to_four_ranks_and_resumed_on_two() {
         let summary: serde_json::Value = serde_json::from_str(&summary.unwrap()).unwrap();
         assert_eq!(summary["run"]["ranks"], ranks, "{out}/summary.json");
     }
+    // Ranks × threads: two ranks of two threads each (unbound: mpirun binds each rank to
+    // one core by default).
+    let args = ["run", cfg, "--out", "hybrid", "-q", "--threads", "2"];
+    ok(
+        mpirun(2, &["--bind-to", "none"], tmp.path(), &args),
+        "2 × 2",
+    );
+    assert_eq!(table(&tmp.path().join("hybrid/states.csv")), alone, "2 × 2");
+    let summary = std::fs::read_to_string(tmp.path().join("hybrid/summary.json"));
+    let summary: serde_json::Value = serde_json::from_str(&summary.unwrap()).unwrap();
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    assert_eq!(
+        summary["run"]["threads"],
+        cores.min(2),
+        "threads of each rank"
+    );
     // Interrupted after its first state (one process, Ctrl-C) and resumed on two ranks:
     // the uninterrupted states (rank 0 rewrites the folder once rank 1 has copied it).
     let mut child = Command::new(SSCC)

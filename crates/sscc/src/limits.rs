@@ -3,6 +3,8 @@
 //! `points = 100000000` or `--cells 1000000` is refused with a message instead of
 //! running for days, aborting on a failed allocation or panicking on an overflow.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 /// Most states a suction path may have.
 pub const MAX_STATES: usize = 10_000;
 
@@ -48,27 +50,88 @@ pub fn check_memory(what: &str, bytes: f64) -> Result<(), String> {
     Ok(())
 }
 
-/// Cores of this machine (1 where unknown).
+/// Cores this process may run on: its CPU affinity, all the machine's unless it was
+/// bound to some (as `mpirun` binds each rank; 1 where unknown).
 pub fn cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
-/// Worker threads in use for a request of `threads` (0: all cores): at most the cores,
-/// since more threads than cores only wait on each other (1024 threads on 2 cores turn
-/// a 0.3 s job into minutes); results do not depend on the count.
+/// Cores of this machine (the online CPUs; [`cores`] where unknown).
+pub fn machine_cores() -> usize {
+    std::fs::read_to_string("/sys/devices/system/cpu/online")
+        .ok()
+        .and_then(|text| online_count(text.trim()))
+        .unwrap_or_else(cores)
+        .max(cores())
+}
+
+/// CPUs in a Linux CPU list such as "0-3,8,10-11".
+fn online_count(list: &str) -> Option<usize> {
+    list.split(',').try_fold(0, |n, part| {
+        let (a, b) = part.split_once('-').unwrap_or((part, part));
+        let (a, b): (usize, usize) = (a.parse().ok()?, b.parse().ok()?);
+        Some(n + b.checked_sub(a)? + 1)
+    })
+}
+
+/// Processes of this program on this machine that share its cores (MPI ranks on one
+/// node; 1 otherwise).
+static PROCESSES_HERE: AtomicUsize = AtomicUsize::new(1);
+
+/// Say that `n` processes of this program (MPI ranks) share this machine's cores: the
+/// default thread count of each becomes its share of the cores ([`cores_here`]).
+pub fn share_cores(n: usize) {
+    PROCESSES_HERE.store(n.max(1), Ordering::Relaxed);
+}
+
+/// This process's share of the cores: the cores it may run on ([`cores`]) when it was
+/// bound to some, else ⌊machine cores / processes here⌋ (at least 1).
+pub fn cores_here() -> usize {
+    let (cores, here) = (cores(), PROCESSES_HERE.load(Ordering::Relaxed));
+    if here > 1 && cores == machine_cores() {
+        (cores / here).max(1)
+    } else {
+        cores
+    }
+}
+
+/// Worker threads in use for a request of `threads` (0: this process's share of the
+/// cores, [`cores_here`]): at most the cores it may run on, since more threads than
+/// cores only wait on each other (1024 threads on 2 cores turn a 0.3 s job into
+/// minutes); results do not depend on the count.
 pub fn capped_threads(threads: usize) -> usize {
     if threads == 0 {
-        cores()
+        cores_here()
     } else {
         threads.min(cores())
     }
 }
 
-/// The warning for a request of more threads than cores, naming `what` (a key or flag).
+/// The warning for a request of more threads than cores (those this process may run
+/// on, or those of all the processes on this machine, [`share_cores`]), naming `what`
+/// (a key or flag).
 pub fn threads_warning(what: &str, threads: usize) -> Option<String> {
-    let cores = cores();
-    (threads > cores).then(|| {
-        format!("{what} = {threads}: this machine has {cores} core(s); using {cores} thread(s)")
+    let (cores, machine, here) = (
+        cores(),
+        machine_cores(),
+        PROCESSES_HERE.load(Ordering::Relaxed),
+    );
+    if threads > cores && cores < machine {
+        return Some(format!(
+            "{what} = {threads}: this process may run on {cores} of this machine's {machine} cores (it was bound to them; under mpirun, `--bind-to none` or `--map-by slot:PE={threads}` gives each rank {threads}); using {cores} thread(s)"
+        ));
+    }
+    if threads > cores {
+        return Some(format!(
+            "{what} = {threads}: this machine has {cores} core(s); using {cores} thread(s)"
+        ));
+    }
+    (threads > cores_here() && threads * here > machine).then(|| {
+        format!(
+            "{what} = {threads}: {here} ranks on this machine × {threads} threads = {} threads on {machine} core(s) wait on each other; {} thread(s) per rank (the default) use every core once",
+            threads * here,
+            cores_here()
+        )
     })
 }
 
@@ -104,6 +167,16 @@ mod tests {
         let e = check_memory("1e10 spheres", 1e10 * BYTES_PER_SPHERE).unwrap_err();
         assert!(e.contains("TiB") && e.contains("MemAvailable"), "{e}");
         assert!(check_memory("10 spheres", 10.0 * BYTES_PER_SPHERE).is_ok());
+    }
+
+    #[test]
+    fn cpu_lists_count_their_cpus() {
+        assert_eq!(online_count("0"), Some(1));
+        assert_eq!(online_count("0-1"), Some(2));
+        assert_eq!(online_count("0-3,8,10-11"), Some(7));
+        assert_eq!(online_count("3-1"), None);
+        assert_eq!(online_count("x"), None);
+        assert!(machine_cores() >= cores());
     }
 
     #[test]

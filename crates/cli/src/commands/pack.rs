@@ -88,7 +88,7 @@ pub struct Args {
     /// Step cap of each compression phase.
     #[arg(long, default_value_t = 500_000)]
     pub max_steps: u64,
-    /// Worker threads (default: all cores).
+    /// Worker threads (default: all cores; each MPI rank on a machine its share).
     #[arg(long, value_parser = super::whole::<usize>)]
     pub threads: Option<usize>,
     /// Write the packing even if a phase reaches --max-steps before equilibrium.
@@ -168,14 +168,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let psd = read_psd(&args)?;
     let friction = friction_angle(&args.friction, "--friction")?;
     let compaction_friction = friction_angle(&args.compaction_friction, "--compaction-friction")?;
-    let mut pool = rayon::ThreadPoolBuilder::new();
-    if let Some(t) = args.threads {
-        if let Some(w) = sscc::limits::threads_warning("--threads", t) {
-            crate::console::warn(&w);
-        }
-        pool = pool.num_threads(sscc::limits::capped_threads(t));
+    let threads = args.threads.unwrap_or(0);
+    if let Some(w) = sscc::limits::threads_warning("--threads", threads) {
+        crate::console::warn(&w);
     }
-    let pool = pool.build()?;
+    // All cores by default (their share, with MPI ranks on this machine).
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(sscc::limits::capped_threads(threads))
+        .build()?;
     let start = Instant::now();
     let loose = match &args.cell {
         Some(c) => LooseCell::Edge(
