@@ -1,7 +1,7 @@
 #!/bin/bash
 # One sample over MPI ranks against threads and LIGGGHTS, in the same minutes
 # (docs/distributed.md, "Measured"): `sscc bench` on 1 and 2 threads of the default
-# build, on 1 and 2 ranks (one thread each) and 2 ranks × 2 threads of the `mpi`
+# build, on 1 and 2 ranks (one thread each) and 2 ranks × 2 threads (unbound) of the `mpi`
 # build, and LIGGGHTS on 1 and 2 ranks, at 10k and 80k spheres, dry and wet (10 kPa,
 # sscc only), with the exchange's bytes, messages and seconds per step, the halo
 # spheres and pair loads each rank receives per step, and the peak
