@@ -12,8 +12,8 @@
 //! (`share_pairs`, `share_listed`, `share_cross_geometry`); the capillary caches never
 //! (each rank keeps those of its own pairs and fills any other it reads). Each rank
 //! then holds exactly the arrays one process would
-//! have computed wherever they are read, and all of them between two calls of
-//! `Simulation::run`. The per-chunk sums are added in chunk order as in one
+//! have computed wherever they are read, and all of them (but the other ranks'
+//! capillary caches) between two calls of `Simulation::run`. The per-chunk sums are added in chunk order as in one
 //! process: the numbers are those of the one-process run, bit for bit, whatever the
 //! rank count.
 //!
