@@ -11,11 +11,10 @@
 //! the springs, the bridges' normals and distances only in the steps that read them
 //! (`share_pairs`, `share_listed`, `share_cross_geometry`); the capillary caches never
 //! (each rank keeps those of its own pairs and fills any other it reads). Each rank
-//! then holds exactly the arrays one process would
-//! have computed wherever they are read, and all of them (but the other ranks'
-//! capillary caches) between two calls of `Simulation::run`. The per-chunk sums are added in chunk order as in one
-//! process: the numbers are those of the one-process run, bit for bit, whatever the
-//! rank count.
+//! then holds exactly the arrays one process would have computed wherever they are
+//! read, and all of them (but the other ranks' capillary caches) between two calls of
+//! `Simulation::run`. The per-chunk sums are added in chunk order as in one process:
+//! the numbers are those of the one-process run, bit for bit, whatever the rank count.
 //!
 //! The engine knows nothing of MPI: the command line installs a [`Comm`] (rsmpi's
 //! world communicator, with the `mpi` feature of `sscc-cli`) with [`share_samples`].
@@ -125,14 +124,16 @@ pub fn owned_chunks(bounds: &[u32], rank: usize, size: usize) -> Range<usize> {
 /// The pairs of this process's [`owned_chunks`] of the chunk bounds `bounds` (every
 /// pair without `comm`).
 pub(crate) fn owned_pairs(comm: Option<&dyn Comm>, bounds: &[u32]) -> Range<usize> {
-    let at = |c: usize| bounds.get(c).map_or(0, |&b| b as usize);
     match comm {
-        Some(c) if !bounds.is_empty() => {
-            let chunks = owned_chunks(bounds, c.rank(), c.size());
-            at(chunks.start)..at(chunks.end)
-        }
+        Some(c) if !bounds.is_empty() => rank_pairs(bounds, c.rank(), c.size()),
         _ => 0..bounds.last().map_or(0, |&b| b as usize),
     }
+}
+
+/// The pairs of rank `rank`'s [`owned_chunks`] of the (non-empty) chunk bounds `bounds`.
+fn rank_pairs(bounds: &[u32], rank: usize, size: usize) -> Range<usize> {
+    let c = owned_chunks(bounds, rank, size);
+    bounds[c.start] as usize..bounds[c.end] as usize
 }
 
 /// Bytes sent, messages and nanoseconds spent in the exchanges of this process: in
@@ -225,12 +226,7 @@ fn vec3_f64s(v: &mut [DVec3]) -> &mut [f64] {
 
 /// The pair ranges of every rank's [`owned_chunks`] of the chunk bounds `bounds`.
 fn pair_parts(bounds: &[u32], size: usize) -> Vec<Range<usize>> {
-    (0..size)
-        .map(|r| {
-            let c = owned_chunks(bounds, r, size);
-            bounds[c.start] as usize..bounds[c.end] as usize
-        })
-        .collect()
+    (0..size).map(|r| rank_pairs(bounds, r, size)).collect()
 }
 
 /// Give every rank every rank's `pairs` part of `data`, `width` f64 per pair, in place
@@ -278,48 +274,7 @@ pub(crate) fn share_pass(
     if bounds.is_empty() {
         return;
     }
-    let (me, size) = (comm.rank(), comm.size());
-    let chunks: Vec<Range<usize>> = (0..size).map(|r| owned_chunks(bounds, r, size)).collect();
-    // Dry, every rank's byte count is known: one collective.
-    let lens: Option<Vec<usize>> = wet
-        .is_none()
-        .then(|| chunks.iter().map(|c| c.len() * SUMS_BYTES).collect());
-    {
-        let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
-        let Scratch { out, all, at, .. } = &mut *scratch;
-        let t0 = Instant::now();
-        out.0.clear();
-        for c in chunks[me].clone() {
-            out.sums(&sums[c]);
-            if let Some(w) = &wet {
-                w.parts[c].put(out);
-            }
-        }
-        let t1 = Instant::now();
-        comm.all_gather_into(&out.0, lens.as_deref(), all, at);
-        let t2 = Instant::now();
-        for (rank, range) in at.iter().enumerate() {
-            if rank == me {
-                continue;
-            }
-            let mut r = Reader(&all[range.clone()]);
-            for c in chunks[rank].clone() {
-                sums[c] = r.sums();
-                if let Some(w) = &mut wet {
-                    let part = ChunkBridges::get(&mut r);
-                    for &p in part.formed() {
-                        w.bridge[p as usize] = true;
-                    }
-                    for &p in part.broken() {
-                        w.bridge[p as usize] = false;
-                    }
-                    w.parts[c] = part;
-                }
-            }
-            debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
-        }
-        count(out.0.len(), (t0, t1, t2, Instant::now()));
-    }
+    share_sums(comm, bounds, sums, wet.as_mut());
     if let Some(load) = load {
         share_loads(comm, bounds, load, cross);
     }
@@ -343,26 +298,50 @@ pub(crate) fn share_loads(
     }
 }
 
-/// Give every rank every rank's sums of its [`owned_chunks`] (one all-gather).
-pub(crate) fn share_sums(comm: &dyn Comm, bounds: &[u32], sums: &mut [PairSums]) {
+/// Give every rank every rank's sums of its [`owned_chunks`] and, with `wet`, their
+/// bridges formed and broken in the same message (each rank sets the bridge flags of
+/// the others' pairs from them). Dry, every rank's byte count is known: one
+/// collective; wet, two (the sizes, then the bytes).
+pub(crate) fn share_sums(
+    comm: &dyn Comm,
+    bounds: &[u32],
+    sums: &mut [PairSums],
+    mut wet: Option<&mut WetShare>,
+) {
     let (me, size) = (comm.rank(), comm.size());
     let chunks: Vec<Range<usize>> = (0..size).map(|r| owned_chunks(bounds, r, size)).collect();
-    let lens: Vec<usize> = chunks.iter().map(|c| c.len() * SUMS_BYTES).collect();
+    let lens: Option<Vec<usize>> = wet
+        .is_none()
+        .then(|| chunks.iter().map(|c| c.len() * SUMS_BYTES).collect());
     let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
     let Scratch { out, all, at, .. } = &mut *scratch;
     let t0 = Instant::now();
     out.0.clear();
-    for s in &sums[chunks[me].clone()] {
-        out.sums(s);
+    for c in chunks[me].clone() {
+        out.sums(&sums[c]);
+        if let Some(w) = &wet {
+            w.parts[c].put(out);
+        }
     }
     let t1 = Instant::now();
-    comm.all_gather_into(&out.0, Some(&lens), all, at);
+    comm.all_gather_into(&out.0, lens.as_deref(), all, at);
     let t2 = Instant::now();
     for (rank, range) in at.iter().enumerate().filter(|(r, _)| *r != me) {
         let mut r = Reader(&all[range.clone()]);
         for c in chunks[rank].clone() {
             sums[c] = r.sums();
+            if let Some(w) = &mut wet {
+                let part = ChunkBridges::get(&mut r);
+                for &p in part.formed() {
+                    w.bridge[p as usize] = true;
+                }
+                for &p in part.broken() {
+                    w.bridge[p as usize] = false;
+                }
+                w.parts[c] = part;
+            }
         }
+        debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
     }
     count(out.0.len(), (t0, t1, t2, Instant::now()));
 }

@@ -449,16 +449,16 @@ impl Simulation {
                 );
                 let mut parts: Vec<_> = stages.into_iter().map(ChunkStage::done).collect();
                 if let Some(c) = &comm {
-                    // Records read every bridge's normal and distance; a recount on a
-                    // rank's spheres those of its own and its crossing pairs.
-                    let geometry = complete;
                     let wet = dist::WetShare {
                         parts: &mut parts[..],
                         bridge: &mut self.pairs.bridge[..],
                         normal: &mut buf.normal[..],
                         dist: &mut buf.dist[..],
                     };
-                    let what = (complete, geometry);
+                    // At the end of a call every pair's springs, normal and distance
+                    // (records read them); a recount reads only those of a rank's own
+                    // and crossing pairs (below).
+                    let what = (complete, complete);
                     // A recount step applies the bridge forces after the count: the
                     // loads travel then.
                     let load = (!exact).then_some(&mut buf.load[..]);
@@ -507,7 +507,7 @@ impl Simulation {
                 if let Some(c) = comm.as_ref().filter(|_| exact) {
                     // Each rank applied the forces of its own pairs' bridges.
                     let bounds = &self.pairs.chunk_start;
-                    dist::share_sums(&**c, bounds, &mut sums);
+                    dist::share_sums(&**c, bounds, &mut sums, None);
                     let cross = self.owner.as_ref().filter(|_| !complete);
                     dist::share_loads(&**c, bounds, &mut buf.load, cross);
                 }

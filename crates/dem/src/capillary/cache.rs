@@ -140,11 +140,17 @@ impl Capillary {
         (self.cache, self.tables, self.window) = (cache, tables, window);
     }
 
-    /// The cache of bridged pair `p` at centre distance `d`, at the s segment of its
-    /// gap: the one kept when `p` is in the window, else filled from the radii of its
-    /// spheres (`radius`): the same values, a cache being a pure function of the pair's
-    /// radii, the settings and the segment.
-    fn cache_of(&self, p: usize, d: f64, radius: &[f64], pairs: &Pairs) -> (PairCache, PairTable) {
+    /// Raw force F (N) and filling angles on i and j of bridged pair `p` at centre
+    /// distance `d`, from its cache when `p` is in the window, else from one filled
+    /// from its spheres' radii (`radius`): the same values, a cache being a pure
+    /// function of the pair's radii, the settings and the s segment of its gap.
+    pub(super) fn evaluate(
+        &self,
+        p: usize,
+        d: f64,
+        radius: &[f64],
+        pairs: &Pairs,
+    ) -> (f64, f64, f64) {
         let kept = (p.checked_sub(self.window.start))
             .filter(|&k| k < self.cache.len() && !self.cache[k].rupt.is_nan());
         let (mut pc, mut pt) = match kept {
@@ -154,22 +160,8 @@ impl Capillary {
                 Capillary::fill(&self.settings, ri, rj)
             }
         };
-        let (node, _) = locate(&pc, d - pc.rsum, self.settings.table.spec());
+        let (node, w) = locate(&pc, d - pc.rsum, self.settings.table.spec());
         Capillary::at_node(&self.settings, &mut pc, &mut pt, node);
-        (pc, pt)
-    }
-
-    /// Raw force F (N) and filling angles on i and j of bridged pair `p` at centre
-    /// distance `d` (the spheres' radii `radius`).
-    pub(super) fn evaluate(
-        &self,
-        p: usize,
-        d: f64,
-        radius: &[f64],
-        pairs: &Pairs,
-    ) -> (f64, f64, f64) {
-        let (pc, pt) = self.cache_of(p, d, radius, pairs);
-        let (_, w) = locate(&pc, d - pc.rsum, self.settings.table.spec());
         let (d1, d2) = (lerp(pt.delta[0], w), lerp(pt.delta[1], w));
         let f = lerp(pc.force, w) * pc.scale;
         if pt.i_small { (f, d1, d2) } else { (f, d2, d1) }
