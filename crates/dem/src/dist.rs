@@ -12,9 +12,10 @@
 //! (`share_pairs`, `share_listed`, `share_cross_geometry`); the capillary caches never
 //! (each rank keeps those of its own pairs and fills any other it reads). Each rank
 //! then holds exactly the arrays one process would have computed wherever they are
-//! read, and all of them (but the other ranks' capillary caches) between two calls of
-//! `Simulation::run`. The per-chunk sums are added in chunk order as in one process:
-//! the numbers are those of the one-process run, bit for bit, whatever the rank count.
+//! read, and all of them (but the other ranks' capillary caches) after
+//! `Simulation::complete` (which ends `Simulation::run`). The per-chunk sums are added
+//! in chunk order as in one process: the numbers are those of the one-process run, bit
+//! for bit, whatever the rank count.
 //!
 //! The engine knows nothing of MPI: the command line installs a [`Comm`] (rsmpi's
 //! world communicator, with the `mpi` feature of `sscc-cli`) with [`share_samples`].
@@ -350,8 +351,8 @@ pub(crate) fn share_sums(
 /// distances) of every rank's [`owned_chunks`] of the last contact pass. The contact
 /// pass keeps them current on the rank that evaluates the pair only: they must travel
 /// before anything else reads them: a neighbour rebuild (it carries the springs over
-/// and changes which rank evaluates a pair), a fusion count, and the end of a public
-/// call (snapshots, records).
+/// and changes which rank evaluates a pair), a fusion count, and
+/// `Simulation::complete` (snapshots, records).
 pub(crate) fn share_pairs(
     comm: &dyn Comm,
     bounds: &[u32],
@@ -652,9 +653,9 @@ fn cross_values<T>(
 }
 
 /// Give every rank every rank's integrated spheres ([`Ownership`]) in place: each of
-/// `motion` (positions, velocities, angular velocities; the resultant forces, read only
-/// between calls, at the end of one). Needed before anything reads the spheres outside
-/// the halo: a neighbour rebuild, the end of a call.
+/// `motion` (positions, velocities, angular velocities; the resultant forces, read
+/// whole only between calls). Needed before anything reads the spheres outside
+/// the halo: a neighbour rebuild, `Simulation::complete`.
 pub(crate) fn share_motion(comm: &dyn Comm, own: &mut Ownership, motion: Vec<&mut [DVec3]>) {
     let parts: Vec<Range<usize>> = own.spheres.iter().map(|s| s.start * 3..s.end * 3).collect();
     for v in motion {
@@ -717,13 +718,32 @@ pub(crate) fn share_halo(
     largest
 }
 
-/// The two largest of every rank's two largest squared displacements `top`.
-pub(crate) fn largest_displacements(comm: &dyn Comm, top: [f64; 2]) -> [f64; 2] {
-    let mine: Vec<u8> = top.iter().flat_map(|x| x.to_le_bytes()).collect();
-    comm.all_gather(&mine).iter().fold([0.0; 2], |t, b| {
-        let v = |k: usize| f64::from_le_bytes(b[k * 8..k * 8 + 8].try_into().expect("8 bytes"));
-        crate::integrator::largest_two(crate::integrator::largest_two(t, v(0)), v(1))
-    })
+/// Every rank's lengths `(spheres, pairs)` (of its own spheres' resultants and its own
+/// pairs' forces), each kind concatenated in rank order: in one process's order, as the
+/// ranks' spheres and pairs are contiguous and ascending. Counted in [`traffic`].
+pub(crate) fn gather_lengths(
+    comm: &dyn Comm,
+    (spheres, pairs): (Vec<f64>, Vec<f64>),
+) -> (Vec<f64>, Vec<f64>) {
+    let t0 = Instant::now();
+    let mut out = Wire(Vec::with_capacity(8 * (1 + spheres.len() + pairs.len())));
+    out.u64(spheres.len() as u64);
+    for &v in spheres.iter().chain(&pairs) {
+        out.f64(v);
+    }
+    let t1 = Instant::now();
+    let (mut all, mut at) = (Vec::new(), Vec::new());
+    comm.all_gather_into(&out.0, None, &mut all, &mut at);
+    let t2 = Instant::now();
+    let (mut s, mut p) = (Vec::new(), Vec::new());
+    for range in &at {
+        let mut r = Reader(&all[range.clone()]);
+        let (k, values) = (r.u64() as usize, range.len() / 8 - 1);
+        s.extend((0..k).map(|_| r.f64()));
+        p.extend((k..values).map(|_| r.f64()));
+    }
+    count(out.0.len(), (t0, t1, t2, Instant::now()));
+    (s, p)
 }
 
 #[cfg(test)]

@@ -82,7 +82,8 @@ impl Simulation {
     /// Run under `control` until [`Equilibrium`] holds (checked every
     /// `check_interval` steps) or `max_steps` have run; `on_progress` is called at
     /// each check and stops the run when it returns `ControlFlow::Break` (e.g. on
-    /// Ctrl-C). The control stays set afterwards.
+    /// Ctrl-C). The control stays set afterwards; every array is whole on return
+    /// ([`Simulation::complete`]).
     pub fn run_to_equilibrium(
         &mut self,
         control: &Control,
@@ -100,7 +101,8 @@ impl Simulation {
         let mut history: VecDeque<(f64, f64)> = VecDeque::new();
         while steps < max_steps {
             let n = interval.min(max_steps - steps);
-            self.run(n);
+            // The checks read only what is whole after `advance`.
+            self.advance(n);
             steps += n;
             let unbalanced = self.unbalanced_force_ratio();
             let flow = on_progress(&Progress {
@@ -130,6 +132,7 @@ impl Simulation {
                 }
             }
         }
+        self.complete();
         EquilibriumReport {
             converged,
             stationary,

@@ -4,7 +4,8 @@
 use glam::DVec3;
 use serde::Serialize;
 
-use crate::contact;
+use crate::contact::{self, PairLoad};
+use crate::dist;
 use crate::simulation::Simulation;
 use crate::stress::StressReport;
 
@@ -31,24 +32,30 @@ impl Simulation {
 
     /// Unbalanced-force ratio: mean resultant force on spheres over mean interaction
     /// force (pairs carrying contact or capillary force); infinite when none does.
+    ///
+    /// After [`Simulation::advance`] on a sample shared over ranks, a collective call:
+    /// each rank's lengths of its own spheres' resultants and pairs' forces travel, and
+    /// every rank adds them in one process's order (the same bits).
     pub fn unbalanced_force_ratio(&self) -> f64 {
-        let n = self.state.len() as f64;
-        let resultant = self.state.force.iter().map(|f| f.length()).sum::<f64>() / n;
-        let (count, total) = self
-            .buf
-            .load
-            .iter()
-            .map(|l| l.force)
-            .filter(|f| *f != DVec3::ZERO)
-            .fold((0usize, 0.0), |(c, t), f| (c + 1, t + f.length()));
-        if count == 0 || total == 0.0 {
-            return f64::INFINITY;
+        let n = self.state.len();
+        match dist::sample_comm().zip(self.owner.as_ref()) {
+            Some((c, o)) if self.pending => {
+                let (first, end) = o.own_spheres(&*c);
+                let pairs = dist::owned_pairs(Some(&*c), &self.pairs.chunk_start);
+                let mine = (
+                    resultants(&self.state.force[first..end]).collect(),
+                    carrying(&self.buf.load[pairs]).collect(),
+                );
+                let (spheres, loads) = dist::gather_lengths(&*c, mine);
+                unbalanced_ratio(n, spheres.into_iter(), loads.into_iter())
+            }
+            _ => unbalanced_ratio(n, resultants(&self.state.force), carrying(&self.buf.load)),
         }
-        resultant / (total / count as f64)
     }
 
     /// Touching pairs of the last evaluated interactions, by input ids (i < j), sorted.
     pub fn contacts(&self) -> Vec<ContactRecord> {
+        self.assert_whole();
         let mut out: Vec<ContactRecord> = (0..self.pairs.len())
             .filter_map(|p| {
                 let (i, j) = (self.pairs.i[p], self.pairs.j[p]);
@@ -94,4 +101,32 @@ impl Simulation {
     pub fn porosity(&self) -> f64 {
         self.void_volume() / self.cell_volume()
     }
+}
+
+/// Mean of the `n` spheres' resultant lengths over the mean of the carrying pairs'
+/// force lengths, each added in order.
+fn unbalanced_ratio(
+    n: usize,
+    resultants: impl Iterator<Item = f64>,
+    forces: impl Iterator<Item = f64>,
+) -> f64 {
+    let resultant = resultants.sum::<f64>() / n as f64;
+    let (count, total) = forces.fold((0usize, 0.0), |(c, t), f| (c + 1, t + f));
+    if count == 0 || total == 0.0 {
+        return f64::INFINITY;
+    }
+    resultant / (total / count as f64)
+}
+
+/// The lengths of the resultants `force`, in order.
+fn resultants(force: &[DVec3]) -> impl Iterator<Item = f64> + '_ {
+    force.iter().map(|f| f.length())
+}
+
+/// The lengths of the forces of the pairs `load` that carry one, in order.
+fn carrying(load: &[PairLoad]) -> impl Iterator<Item = f64> + '_ {
+    load.iter()
+        .map(|l| l.force)
+        .filter(|f| *f != DVec3::ZERO)
+        .map(DVec3::length)
 }

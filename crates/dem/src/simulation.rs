@@ -130,6 +130,10 @@ pub struct Simulation {
     pub(crate) capillary: Option<Capillary>,
     /// Which spheres this rank advances in a sample shared over ranks (`dist`).
     pub(crate) owner: Option<dist::Ownership>,
+    /// A sample shared over ranks after [`Simulation::advance`]: the other ranks'
+    /// spheres and pairs are current here only where this rank reads them, until
+    /// [`Simulation::complete`].
+    pub(crate) pending: bool,
 }
 
 pub(crate) fn check_material(m: &Material) -> Result<(), SimError> {
@@ -217,6 +221,7 @@ impl Simulation {
             steps: 0,
             capillary: None,
             owner: None,
+            pending: false,
         };
         sim.dt = sim.critical_time_step() * params.dt_safety;
         Ok(sim)
@@ -235,16 +240,57 @@ impl Simulation {
     /// One step: neighbours → contact (geometry, contact law and bridge forces) →
     /// capillary (fusion counts) → cell → integration.
     pub fn step(&mut self) {
-        self.step_shared(true);
+        self.run(1);
     }
 
-    /// [`Simulation::step`]; with `complete`, a sample shared over ranks ends it with
-    /// every per-pair array on every rank (see [`Simulation::interactions`]).
-    fn step_shared(&mut self, complete: bool) {
+    /// Run `n` steps.
+    pub fn run(&mut self, n: u64) {
+        self.advance(n);
+        self.complete();
+    }
+
+    /// Run `n` steps; a sample shared over ranks is left with each rank's own spheres
+    /// and pairs current and the others' only where its next step reads them: the
+    /// stresses, the cell, the bridge flags and [`Simulation::unbalanced_force_ratio`]
+    /// are whole, every other per-sphere or per-pair array only after
+    /// [`Simulation::complete`] (which [`Simulation::run`] calls). In one process the
+    /// same as `run`.
+    pub fn advance(&mut self, n: u64) {
+        for _ in 0..n {
+            self.step_shared();
+        }
+    }
+
+    /// Give every rank of a shared sample every sphere's motion and resultant and every
+    /// pair's spring, load, normal and distance from the rank that computed them, after
+    /// [`Simulation::advance`] (a collective call; nothing to do in one process).
+    pub fn complete(&mut self) {
+        if !std::mem::take(&mut self.pending) {
+            return;
+        }
+        let Some(c) = dist::sample_comm() else {
+            return;
+        };
+        let bounds = &self.pairs.chunk_start;
+        let buf = &mut self.buf;
+        let geometry = (self.capillary.is_some() && buf.normal.len() == self.pairs.len())
+            .then_some((&mut buf.normal[..], &mut buf.dist[..]));
+        dist::share_pairs(&*c, bounds, Some(&mut self.pairs.shear[..]), geometry);
+        dist::share_loads(&*c, bounds, &mut buf.load, None);
+        if let Some(o) = &mut self.owner {
+            let s = &mut self.state;
+            let motion = vec![&mut s.pos[..], &mut s.vel, &mut s.angvel, &mut s.force];
+            dist::share_motion(&*c, o, motion);
+        }
+    }
+
+    /// One step; a sample shared over ranks ends it with each rank's own spheres and
+    /// pairs current, and the other ranks' where its next step reads them (the halo).
+    fn step_shared(&mut self) {
         let recount = self
             .steps
             .is_multiple_of(self.params.fusion_interval.max(1));
-        let t = self.interactions(self.dt, recount, complete);
+        let t = self.interactions(self.dt, recount);
         let diag = self.stress.net_diagonal();
         let stiffness = self.contact_sums.stiffness / self.cell.volume();
         self.cell.strain_rate = servo::strain_rate(
@@ -273,30 +319,15 @@ impl Simulation {
         };
         let mut max2 = integrator::step(&mut self.state, &mut self.cell, &input);
         if let (Some(c), Some(o)) = (&comm, &mut self.owner) {
+            // The next contact pass reads only the halo.
             let s = &mut self.state;
-            if complete {
-                // Between calls every rank holds every sphere, with its resultant (the
-                // unbalanced force, snapshots).
-                let motion = vec![&mut s.pos[..], &mut s.vel, &mut s.angvel, &mut s.force];
-                dist::share_motion(&**c, o, motion);
-                max2 = dist::largest_displacements(&**c, max2);
-            } else {
-                // Within a call the next contact pass reads only the halo.
-                let motion = [&mut s.pos[..], &mut s.vel[..], &mut s.angvel[..]];
-                max2 = dist::share_halo(&**c, o, motion, max2);
-            }
+            let motion = [&mut s.pos[..], &mut s.vel[..], &mut s.angvel[..]];
+            max2 = dist::share_halo(&**c, o, motion, max2);
         }
         self.neighbours.set_max_displacement2(max2);
         self.timers.lap(Stage::Integration, t);
         self.timers.steps += 1;
         self.steps += 1;
-    }
-
-    /// Run `n` steps.
-    pub fn run(&mut self, n: u64) {
-        for k in 0..n {
-            self.step_shared(k + 1 == n);
-        }
     }
 
     /// Neighbours, geometry, contact and capillary forces and the stress tensors, with
@@ -311,13 +342,13 @@ impl Simulation {
     /// crossing pairs, each rank's part of every fusion number, then the capillary sums
     /// and the loads (each rank applies its own pairs' bridge forces); in a step that
     /// forms bridges the normals and distances of those near them; the springs and every
-    /// sphere before a neighbour rebuild. With `complete` (the end of a public call:
-    /// snapshots, records and clones read every pair), every pair's load, spring, normal
-    /// and distance travels. The capillary caches never travel: each rank keeps those of
-    /// its own pairs and fills any other it reads.
-    fn interactions(&mut self, dt: f64, recount_fusion: bool, complete: bool) -> Instant {
+    /// sphere before a neighbour rebuild; the rest at [`Simulation::complete`]. The
+    /// capillary caches never travel: each rank keeps those of its own pairs and fills
+    /// any other it reads.
+    fn interactions(&mut self, dt: f64, recount_fusion: bool) -> Instant {
         let t = Instant::now();
         let comm = dist::sample_comm();
+        self.pending |= comm.is_some();
         let geometry = match &self.capillary {
             None => Geometry::None,
             Some(cap) if cap.settings().form_within_rupture => Geometry::All,
@@ -413,8 +444,8 @@ impl Simulation {
                         &mut sums,
                         (shear, Some(load)),
                         None,
-                        owner.filter(|_| !complete),
-                        (complete, false),
+                        owner,
+                        (false, false),
                     );
                 }
                 self.contact_sums = PairSums::total(&sums);
@@ -455,10 +486,6 @@ impl Simulation {
                         normal: &mut buf.normal[..],
                         dist: &mut buf.dist[..],
                     };
-                    // At the end of a call every pair's springs, normal and distance
-                    // (records read them); a recount reads only those of a rank's own
-                    // and crossing pairs (below).
-                    let what = (complete, complete);
                     // A recount step applies the bridge forces after the count: the
                     // loads travel then.
                     let load = (!exact).then_some(&mut buf.load[..]);
@@ -468,13 +495,15 @@ impl Simulation {
                         &mut sums,
                         (shear, load),
                         Some(wet),
-                        owner.filter(|_| !complete),
-                        what,
+                        owner,
+                        (false, false),
                     );
-                    if exact && !complete {
+                    // A recount reads the normals and distances of a rank's own and
+                    // crossing pairs, a formation those near the new bridges.
+                    if exact {
                         let g = (&mut buf.normal[..], &mut buf.dist[..]);
                         dist::share_cross_geometry(&**c, self.owner.as_ref().expect("owner"), g);
-                    } else if !exact && !complete && parts.iter().any(|p| !p.formed().is_empty()) {
+                    } else if parts.iter().any(|p| !p.formed().is_empty()) {
                         // Only the bridges near the new ones are counted.
                         let formed: Vec<u32> = parts
                             .iter()
@@ -508,8 +537,7 @@ impl Simulation {
                     // Each rank applied the forces of its own pairs' bridges.
                     let bounds = &self.pairs.chunk_start;
                     dist::share_sums(&**c, bounds, &mut sums, None);
-                    let cross = self.owner.as_ref().filter(|_| !complete);
-                    dist::share_loads(&**c, bounds, &mut buf.load, cross);
+                    dist::share_loads(&**c, bounds, &mut buf.load, self.owner.as_ref());
                 }
                 self.capillary_sums = PairSums::total(&sums);
                 self.timers.lap(Stage::Capillary, t)
@@ -523,7 +551,8 @@ impl Simulation {
     /// Recompute neighbours, geometry, contact and capillary forces and stresses
     /// without moving anything or advancing tangential springs (frozen geometry).
     pub fn update_interactions(&mut self) {
-        self.interactions(0.0, true, true);
+        self.interactions(0.0, true);
+        self.complete();
     }
 }
 

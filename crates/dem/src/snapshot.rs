@@ -156,6 +156,7 @@ impl Snapshot {
 impl Simulation {
     /// The dynamic state, to continue from later with [`Simulation::restore`].
     pub fn snapshot(&self) -> Snapshot {
+        self.assert_whole();
         Snapshot {
             state: self.state.clone(),
             cell: self.cell,
@@ -223,6 +224,7 @@ impl Simulation {
             steps: snapshot.steps,
             capillary,
             owner: None,
+            pending: false,
         })
     }
 }

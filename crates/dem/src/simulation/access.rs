@@ -27,6 +27,7 @@ impl Simulation {
     /// Sphere centres (m) by input id; they may lie slightly outside the cell between
     /// rebuilds.
     pub fn positions(&self) -> Vec<DVec3> {
+        self.assert_whole();
         order::unpermute(&self.state.pos, &self.ids)
     }
 
@@ -38,12 +39,22 @@ impl Simulation {
     /// The full per-sphere state, in storage (spatial) order: sphere k has input id
     /// `ids()[k]`.
     pub fn state(&self) -> &State {
+        self.assert_whole();
         &self.state
     }
 
     /// Input id of each stored sphere.
     pub fn ids(&self) -> &[u32] {
         &self.ids
+    }
+
+    /// Check (in debug builds) that no other rank's sphere or pair is out of date here:
+    /// per-sphere and per-pair arrays are read after [`Simulation::complete`] only.
+    pub(crate) fn assert_whole(&self) {
+        debug_assert!(
+            !self.pending,
+            "a shared sample read after `advance`: call `complete` first"
+        );
     }
 
     /// Storage index of the sphere with input id `id` (a linear search: for set-up).
@@ -67,6 +78,7 @@ impl Simulation {
     /// Set the translational velocity (m/s, fluctuation about the cell field) of the
     /// sphere with input id `i`.
     pub fn set_velocity(&mut self, i: usize, v: DVec3) {
+        self.complete();
         let k = self.index_of(i);
         self.state.vel[k] = v;
     }
@@ -74,12 +86,14 @@ impl Simulation {
     /// Fix the sphere with input id `i` (it keeps its velocity and ignores forces) or
     /// free it.
     pub fn set_fixed(&mut self, i: usize, fixed: bool) {
+        self.complete();
         let k = self.index_of(i);
         self.state.set_fixed(k, fixed);
     }
 
     /// Current packing by input id, centres wrapped into the cell.
     pub fn packing(&self) -> Packing {
+        self.assert_whole();
         Packing {
             positions: self
                 .positions()
@@ -187,6 +201,7 @@ impl Simulation {
     /// removed). The interaction range is set to cover the largest rupture gap at the
     /// new suction.
     pub fn set_capillary(&mut self, settings: Option<CapillarySettings>) {
+        self.complete();
         match settings {
             Some(s) => {
                 match &mut self.capillary {
@@ -230,6 +245,7 @@ impl Simulation {
     /// The liquid bridges of the last evaluated interactions, by input ids (i < j),
     /// sorted.
     pub fn bridges(&self) -> Vec<BridgeRecord> {
+        self.assert_whole();
         let Some(cap) = &self.capillary else {
             return Vec::new();
         };

@@ -64,7 +64,35 @@ struct Summary<'a> {
     /// The saturated reference of Eq. 1 (docs/physics.md §4.5).
     water_reference: Option<&'a SaturatedReference>,
     fit_hyperbolic: Option<&'a HyperbolicFit>,
+    /// What rank 0 exchanged with the other ranks so far (null in one process).
+    exchange: Option<Exchange>,
     states: &'a [StateMeasurement],
+}
+
+/// The exchanges of rank 0 with the other ranks sharing the sample, in all so far: the
+/// communication cost of a run over ranks.
+#[derive(Serialize)]
+struct Exchange {
+    /// Bytes rank 0 sent.
+    bytes_sent: u64,
+    /// Exchanges (collective calls and send-receive rounds) it took part in.
+    messages: u64,
+    /// Seconds spent in them (waiting for slower ranks included).
+    seconds: f64,
+}
+
+impl Exchange {
+    /// This process's exchanges so far, when it shares its sample with other ranks.
+    fn now() -> Option<Exchange> {
+        (dem::dist::sample_ranks() > 1).then(|| {
+            let t = dem::dist::traffic();
+            Exchange {
+                bytes_sent: t.bytes_sent,
+                messages: t.exchanges,
+                seconds: t.seconds,
+            }
+        })
+    }
 }
 
 /// Outcome of a finished run.
@@ -442,6 +470,7 @@ impl SummaryWriter<'_> {
             grading: self.grading,
             water_reference: reference,
             fit_hyperbolic: fit,
+            exchange: Exchange::now(),
             states,
         };
         write_json(&self.path, &summary)

@@ -118,6 +118,7 @@ pub fn shear(
     loop {
         let e = strain(sim);
         if e >= next - 1e-12 || e >= spec.axial_strain {
+            sim.complete();
             let bridges = sim.bridges();
             let m = measure(
                 sim,
@@ -160,7 +161,8 @@ pub fn shear(
                 return Ok(Some(rows));
             }
         }
-        sim.run(CHECK_INTERVAL);
+        // The strain reads the cell only: whole after `advance`.
+        sim.advance(CHECK_INTERVAL);
         steps += CHECK_INTERVAL;
     }
 }
