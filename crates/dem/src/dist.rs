@@ -55,9 +55,9 @@ pub trait Comm: Send + Sync {
     /// on every rank); on return every rank holds every rank's part, bit for bit, and
     /// the rest of `data` as it was.
     fn all_gather_parts(&self, data: &mut [f64], parts: &[Range<usize>]);
-    /// Send `send` to rank `to` and receive `recv.len()` values from rank `from` into
-    /// `recv` (a collective round: every rank calls it once, the `to` of each rank being
-    /// a rank whose `from` it is, with matching lengths).
+    /// Send `send` to rank `to` and receive what rank `from` sends into the start of
+    /// `recv`, at least as long (a collective round: every rank calls it once, the `to`
+    /// of each rank being a rank whose `from` it is); the rest of `recv` is left as is.
     fn send_receive(&self, to: usize, send: &[f64], from: usize, recv: &mut [f64]);
     /// Every rank's `mine`, in rank order (a collective call: every rank makes it).
     fn all_gather(&self, mine: &[u8]) -> Vec<Vec<u8>> {
@@ -615,7 +615,9 @@ pub(crate) fn share_cross_geometry(
 /// One send-receive round per other rank: the `width` values `put` writes from `data`
 /// for each pair this rank evaluates that the other's spheres need, read back into
 /// `data` by `get` for each pair it receives ([`Ownership`]'s lists), counted in
-/// [`traffic`]; returns the pairs received.
+/// [`traffic`]; returns the pairs received. A pair whose values are all zero bits (a
+/// listed pair carrying no force) does not travel: each run of 64 pairs is preceded by
+/// a mask of those that do, and `get` reads zeros for the others (the same bits).
 fn cross_values<T>(
     comm: &dyn Comm,
     own: &Ownership,
@@ -629,23 +631,47 @@ fn cross_values<T>(
     let (me, size) = (comm.rank(), comm.size());
     let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
     let Scratch { send, recv, .. } = &mut *scratch;
+    let zeros = vec![0.0; width];
     let t0 = Instant::now();
     let (mut sent, mut received) = (0, 0);
     for k in 1..size {
         let (to, from) = ((me + k) % size, (me + size - k) % size);
-        // One value more than the pairs': no message is empty.
         send.clear();
-        for &p in &own.send[to] {
-            put(&data, p as usize, send);
+        for run in own.send[to].chunks(64) {
+            let at = send.len();
+            send.push(0.0);
+            let mut mask = 0u64;
+            for (b, &p) in run.iter().enumerate() {
+                let start = send.len();
+                put(&data, p as usize, send);
+                if send[start..].iter().all(|v| v.to_bits() == 0) {
+                    send.truncate(start);
+                } else {
+                    mask |= 1 << b;
+                }
+            }
+            send[at] = f64::from_bits(mask);
         }
+        // One value more than the pairs': no message is empty.
         send.push(0.0);
-        recv.resize(own.recv[from].len() * width + 1, 0.0);
+        let list = &own.recv[from];
+        recv.resize(list.len().div_ceil(64) + list.len() * width + 1, 0.0);
         comm.send_receive(to, send, from, recv);
-        for (&p, v) in own.recv[from].iter().zip(recv.chunks_exact(width)) {
-            get(&mut data, p as usize, v);
+        let mut at = 0;
+        for run in list.chunks(64) {
+            let mask = recv[at].to_bits();
+            at += 1;
+            for (b, &p) in run.iter().enumerate() {
+                if mask & (1 << b) != 0 {
+                    get(&mut data, p as usize, &recv[at..at + width]);
+                    at += width;
+                } else {
+                    get(&mut data, p as usize, &zeros);
+                }
+            }
         }
         sent += send.len() * 8;
-        received += own.recv[from].len();
+        received += list.len();
     }
     let t1 = Instant::now();
     count(sent, (t0, t0, t1, t1));
