@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use crate::cell::Cell;
 use crate::material::Material;
-use crate::par::split_at_bounds;
+use crate::par::{split_at_bounds, split_window};
 use crate::prefetch::prefetch;
 use crate::state::State;
 use crate::stress::PairSums;
@@ -368,8 +368,9 @@ fn chunk_forces_from<S: PairStage>(
 /// Love–Weber sums and the servo stiffness Σ k_n n_k² l_k², in one pass over the pairs,
 /// with `stages[c]` run on the pairs of chunk c (`Pairs::chunk_start`) as they are
 /// evaluated; returns the sums of each chunk and the stages. The list is given as its
-/// i, j, image shifts and chunk bounds, and its tangential springs `shear` (the stages
-/// may hold its bridge flags). `dt` is the time over which the relative velocity
+/// i, j, image shifts and chunk bounds, and its tangential springs `shear` of the pairs
+/// `springs` (a run of whole chunks holding the `owned` ones; the stages may hold its
+/// bridge flags). `dt` is the time over which the relative velocity
 /// advances the springs (0 re-evaluates forces without advancing history). Only the
 /// chunks in `owned` are evaluated (all of them in one process; a rank's share of them
 /// when the sample is shared over ranks, `dist`): the others are left as they are,
@@ -381,13 +382,13 @@ pub(crate) fn forces<S: PairStage + Send>(
     cell: &Cell,
     dt: f64,
     (pi, pj, ps, bounds): PairList,
-    shear: &mut [DVec3],
+    (shear, springs): (&mut [DVec3], &Range<usize>),
     load: &mut [PairLoad],
     stages: Vec<S>,
     owned: Range<usize>,
 ) -> (Vec<PairSums>, Vec<S>) {
     let parts: Vec<(PairSums, S)> = (
-        split_at_bounds(shear, bounds),
+        split_window(shear, bounds, springs),
         split_at_bounds(load, bounds),
         stages,
     )

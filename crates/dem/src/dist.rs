@@ -2,18 +2,22 @@
 //! chunks, the integration by spheres, the rest of the step replicated
 //! (docs/distributed.md, "How it works").
 //!
-//! Every rank holds the whole sample. Each runs the contact pass on its own contiguous
+//! Every rank holds the whole sample but the other ranks' springs and capillary caches.
+//! Each runs the contact pass on its own contiguous
 //! range of pair chunks ([`owned_chunks`]) and advances its own spheres
 //! (`Ownership`). The ranks exchange what the later stages read: every step the
 //! per-chunk sums and the bridges formed and broken (`share_pass`), the loads of the
 //! pairs on another rank's spheres (`share_cross`) and the halo, the advanced spheres
 //! that another rank's pairs read (`share_halo`); every advanced sphere (`share_motion`),
-//! the springs, the bridges' normals and distances only in the steps that read them
-//! (`share_pairs`, `share_listed`, `share_cross_geometry`); the capillary caches never
-//! (each rank keeps those of its own pairs and fills any other it reads). Each rank
-//! then holds exactly the arrays one process would have computed wherever they are
-//! read, and all of them (but the other ranks' capillary caches) after
-//! `Simulation::complete` (which ends `Simulation::run`). The per-chunk sums are added
+//! the bridges' normals and distances only in the steps that read them
+//! (`share_geometry`, `share_listed`, `share_cross_geometry`); the springs and the
+//! capillary caches never: each rank keeps those of its own pairs, the springs carried
+//! to its new pairs at each neighbour build (`carry_springs`: those of pairs that
+//! change rank travel), the caches filled where another's are read. Each rank then
+//! holds exactly the arrays one process would have computed wherever they are read,
+//! and all of them but the other ranks' springs and capillary caches after
+//! `Simulation::complete` (which ends `Simulation::run`; a snapshot gathers the
+//! springs, `gather_springs`). The per-chunk sums are added
 //! in chunk order as in one process: the numbers are those of the one-process run, bit
 //! for bit, whatever the rank count.
 //!
@@ -29,7 +33,7 @@ use glam::DVec3;
 
 use crate::capillary::ChunkBridges;
 use crate::contact::PairLoad;
-use crate::neighbours::Fresh;
+use crate::neighbours::{Fresh, OldSprings};
 use crate::stress::PairSums;
 use crate::wire::{Reader, Wire};
 
@@ -244,12 +248,10 @@ fn share_parts(comm: &dyn Comm, data: &mut [f64], pairs: &[Range<usize>], width:
 }
 
 /// The capillary part of a shared contact pass: each chunk's bridges (formed and
-/// broken, sums) and the pairs' bridge flags, normals and distances.
+/// broken, sums) and the pairs' bridge flags.
 pub(crate) struct WetShare<'a> {
     pub(crate) parts: &'a mut [ChunkBridges],
     pub(crate) bridge: &'a mut [bool],
-    pub(crate) normal: &'a mut [DVec3],
-    pub(crate) dist: &'a mut [f64],
 }
 
 /// After a contact pass in which each rank evaluated its [`owned_chunks`], give every
@@ -257,20 +259,17 @@ pub(crate) struct WetShare<'a> {
 /// pairs' loads ([`share_loads`] with `cross`; a step that applies the bridge forces
 /// after the pass shares them after that), and with `wet`, its bridges formed and
 /// broken (each rank sets the bridge flags of the others' pairs from them: a flag
-/// changes exactly when its pair's bridge forms or breaks). With `springs`, the pairs'
-/// springs `shear` travel too, and with `geometry`, the bridges' normals and distances
-/// (see [`share_pairs`] for when they must). Every rank then holds the arrays of a
-/// one-process pass that it reads; the capillary caches never travel (each rank keeps
-/// those of its pairs and fills any other it reads). The per-chunk parts travel as
-/// bytes in one all-gather, the per-pair arrays in place.
+/// changes exactly when its pair's bridge forms or breaks). Every rank then holds the
+/// arrays of a one-process pass that it reads; the springs never travel here (each rank
+/// keeps those of its pairs, [`carry_springs`]), nor the capillary caches. The
+/// per-chunk parts travel as bytes in one all-gather.
 pub(crate) fn share_pass(
     comm: &dyn Comm,
     bounds: &[u32],
     sums: &mut [PairSums],
-    (shear, load): (&mut [DVec3], Option<&mut [PairLoad]>),
+    load: Option<&mut [PairLoad]>,
     mut wet: Option<WetShare>,
     cross: Option<&Ownership>,
-    (springs, geometry): (bool, bool),
 ) {
     if bounds.is_empty() {
         return;
@@ -279,9 +278,6 @@ pub(crate) fn share_pass(
     if let Some(load) = load {
         share_loads(comm, bounds, load, cross);
     }
-    let shear = springs.then_some(shear);
-    let geometry = wet.filter(|_| geometry).map(|w| (w.normal, w.dist));
-    share_pairs(comm, bounds, shear, geometry);
 }
 
 /// Give each rank the loads of the pairs of [`owned_chunks`] (evaluated by their rank)
@@ -347,29 +343,102 @@ pub(crate) fn share_sums(
     count(out.0.len(), (t0, t1, t2, Instant::now()));
 }
 
-/// Give every rank the springs `shear` (with `geometry`, also the normals and
-/// distances) of every rank's [`owned_chunks`] of the last contact pass. The contact
-/// pass keeps them current on the rank that evaluates the pair only: they must travel
-/// before anything else reads them: a neighbour rebuild (it carries the springs over
-/// and changes which rank evaluates a pair), a fusion count, and
-/// `Simulation::complete` (snapshots, records).
-pub(crate) fn share_pairs(
-    comm: &dyn Comm,
-    bounds: &[u32],
-    shear: Option<&mut [DVec3]>,
-    geometry: Option<(&mut [DVec3], &mut [f64])>,
-) {
+/// Give every rank the bridges' normals and distances of every rank's
+/// [`owned_chunks`] of the last contact pass (kept current on the evaluating rank only):
+/// for `Simulation::complete` (bridge records).
+pub(crate) fn share_geometry(comm: &dyn Comm, bounds: &[u32], (n, d): (&mut [DVec3], &mut [f64])) {
     if bounds.is_empty() {
         return;
     }
     let pairs = pair_parts(bounds, comm.size());
-    if let Some(s) = shear {
-        share_parts(comm, vec3_f64s(s), &pairs, 3);
+    share_parts(comm, vec3_f64s(n), &pairs, 3);
+    share_parts(comm, d, &pairs, 1);
+}
+
+/// The springs of this rank's pairs of a new list with chunk bounds `bounds`, and those
+/// pairs: carried from the old list's (`old`), `origin` giving each new pair's old
+/// index (`u32::MAX`: a new pair, no spring). Each rank holds the old springs of its
+/// own old pairs (or every pair's, after a restore): those it holds are copied, the
+/// others come from the rank that held them, one send-receive round per other rank
+/// (what each sends follows from `origin` and both lists' bounds alike on every rank).
+/// Counted in [`traffic`].
+pub(crate) fn carry_springs(
+    comm: &dyn Comm,
+    old: OldSprings,
+    origin: &[u32],
+    bounds: &[u32],
+) -> (Vec<DVec3>, Range<usize>) {
+    let (me, size) = (comm.rank(), comm.size());
+    let parts = |b: &[u32]| match b.is_empty() {
+        true => vec![0..0; size],
+        false => pair_parts(b, size),
+    };
+    let new = parts(bounds);
+    let mine = new[me].clone();
+    let held = old.window.clone().unwrap_or(0..old.shear.len());
+    let at = |o: u32| o as usize - held.start;
+    let mut shear: Vec<DVec3> = origin[mine.clone()]
+        .iter()
+        .map(|&o| match held.contains(&(o as usize)) {
+            true => old.shear[at(o)],
+            false => DVec3::ZERO,
+        })
+        .collect();
+    if old.window.is_none() {
+        return (shear, mine);
     }
-    if let Some((n, d)) = geometry {
-        share_parts(comm, vec3_f64s(n), &pairs, 3);
-        share_parts(comm, d, &pairs, 1);
+    let was = parts(&old.bounds);
+    let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
+    let Scratch { send, recv, .. } = &mut *scratch;
+    let t0 = Instant::now();
+    let mut sent = 0;
+    for k in 1..size {
+        let (to, from) = ((me + k) % size, (me + size - k) % size);
+        send.clear();
+        for &o in &origin[new[to].clone()] {
+            if held.contains(&(o as usize)) {
+                send.extend(old.shear[at(o)].to_array());
+            }
+        }
+        // One value more than the springs': no message is empty.
+        send.push(0.0);
+        let theirs = |o: &u32| was[from].contains(&(*o as usize));
+        let coming = origin[mine.clone()].iter().filter(|o| theirs(o)).count();
+        recv.resize(coming * 3 + 1, 0.0);
+        comm.send_receive(to, send, from, recv);
+        let mut v = recv.chunks_exact(3);
+        for (s, o) in shear.iter_mut().zip(&origin[mine.clone()]) {
+            if theirs(o) {
+                let x = v.next().expect("a spring for each pair counted");
+                *s = DVec3::new(x[0], x[1], x[2]);
+            }
+        }
+        sent += send.len() * 8;
     }
+    let t1 = Instant::now();
+    count(sent, (t0, t0, t1, t1));
+    (shear, mine)
+}
+
+/// Every pair's springs from the springs `shear` of this rank's pairs (its
+/// [`owned_chunks`] of the chunk bounds `bounds`), in pair order, counted in
+/// [`traffic`]: a snapshot's.
+pub(crate) fn gather_springs(comm: &dyn Comm, bounds: &[u32], shear: &[DVec3]) -> Vec<DVec3> {
+    let parts = pair_parts(bounds, comm.size());
+    let lens: Vec<usize> = parts.iter().map(|r| r.len() * 24).collect();
+    let t0 = Instant::now();
+    let mut out = Wire(Vec::with_capacity(shear.len() * 24));
+    for &v in shear {
+        out.vec3(v);
+    }
+    let t1 = Instant::now();
+    let (mut all, mut at) = (Vec::new(), Vec::new());
+    comm.all_gather_into(&out.0, Some(&lens), &mut all, &mut at);
+    let t2 = Instant::now();
+    let mut r = Reader(&all);
+    let every = (0..all.len() / 24).map(|_| r.vec3()).collect();
+    count(out.0.len(), (t0, t1, t2, Instant::now()));
+    every
 }
 
 /// Give every rank the normals and distances of the pairs `listed` (sorted) from the

@@ -43,8 +43,14 @@ pub struct Pairs {
     pub j: Vec<u32>,
     /// Periodic image of j: branch vector l = x_j + s∘L − x_i.
     pub shift: Vec<[i8; 3]>,
-    /// Tangential spring force on j (N), history.
+    /// Tangential spring force on j (N), history: every pair's, or on a rank of a
+    /// sample shared over ranks only those of the pairs `springs_window` it evaluates
+    /// (`shear[k]` is pair `springs_window.start + k`'s).
     pub shear: Vec<DVec3>,
+    /// The pairs whose springs `shear` holds when not every pair's (a rank of a shared
+    /// sample: its own, carried to its new range at each build, `dist::carry_springs`).
+    #[serde(skip)]
+    pub(crate) springs_window: Option<Range<usize>>,
     /// Whether the pair holds a liquid bridge, history; empty when no pair can hold one
     /// (no capillary interaction: a dry run keeps no flags, 1 B per pair).
     pub bridge: Vec<bool>,
@@ -292,8 +298,11 @@ impl Neighbours {
         });
         let estimate = pairs.len() + pairs.len() / 16;
         let all = 0..n.div_ceil(CHUNK);
-        let mut fresh = match shared {
-            Some(SharedSearch { rank, size, gather }) => {
+        let mut fresh = match &shared {
+            Some(SharedSearch {
+                rank, size, gather, ..
+            }) => {
+                let (rank, size) = (*rank, *size);
                 let cut = |r: usize| all.end * r / size;
                 let part = cut(rank)..cut(rank + 1);
                 gather(self.search(state, cell, estimate / size, trim, part))
@@ -302,7 +311,19 @@ impl Neighbours {
         };
         let mut origin = match_old(n, pairs, &fresh);
         let chunk_start = trim.then(|| drop_far_unbridged(&mut fresh, &mut origin, &pairs.bridge));
+        let old = OldSprings {
+            shear: std::mem::take(&mut pairs.shear),
+            window: pairs.springs_window.take(),
+            bounds: std::mem::take(&mut pairs.chunk_start),
+        };
         *pairs = carry_history(pairs, &origin, fresh.into_pairs(chunk_start, flags));
+        match shared {
+            Some(s) => {
+                let (shear, window) = (s.springs)(old, &origin, &pairs.chunk_start);
+                (pairs.shear, pairs.springs_window) = (shear, Some(window));
+            }
+            None => pairs.shear = carry_springs(&old.shear, &origin),
+        }
         remap(&origin, pairs, state);
         drop(origin);
         self.adjacency = Adjacency::build(n, pairs);
@@ -463,11 +484,26 @@ impl Neighbours {
 
 /// A neighbour search shared over the `size` ranks of a sample: this rank, `rank`,
 /// searches its share of the chunks of spheres, and `gather` returns every rank's
-/// pairs in rank order.
+/// pairs in rank order; `springs` gives this rank the springs of its own pairs of the
+/// new list (chunk bounds) from the old springs and each new pair's old index, and the
+/// pairs they are of.
 pub(crate) struct SharedSearch<'a> {
     pub(crate) rank: usize,
     pub(crate) size: usize,
     pub(crate) gather: &'a dyn Fn(Fresh) -> Fresh,
+    pub(crate) springs: &'a CarrySprings<'a>,
+}
+
+/// How a rank of a shared sample carries springs over a rebuild ([`SharedSearch`]).
+pub(crate) type CarrySprings<'a> =
+    dyn Fn(OldSprings, &[u32], &[u32]) -> (Vec<DVec3>, Range<usize>) + 'a;
+
+/// The springs of a list before its rebuild: `shear` of the pairs `window` (every
+/// pair's when `None`), the list's chunk bounds `bounds`.
+pub(crate) struct OldSprings {
+    pub(crate) shear: Vec<DVec3>,
+    pub(crate) window: Option<Range<usize>>,
+    pub(crate) bounds: Vec<u32>,
 }
 
 /// The (i, j, shift) columns of a freshly searched pair list, and for a trimmed build
@@ -540,7 +576,8 @@ impl Fresh {
             i: self.i,
             j: self.j,
             shift: self.shift,
-            shear: vec![DVec3::ZERO; n],
+            shear: Vec::new(),
+            springs_window: None,
             bridge: if flags { vec![false; n] } else { Vec::new() },
         }
     }
@@ -637,6 +674,7 @@ fn translate_shifts(pairs: &mut Pairs, images: &[IVec3]) {
 /// Renumber the old pairs' spheres by `rank` (old index → new index), keeping i < j:
 /// a swapped pair's shift and tangential spring (the force on j) change sign.
 fn renumber(pairs: &mut Pairs, rank: &[u32]) {
+    let from = pairs.springs_window.as_ref().map_or(0, |w| w.start);
     for p in 0..pairs.len() {
         let (a, b) = (rank[pairs.i[p] as usize], rank[pairs.j[p] as usize]);
         if a < b {
@@ -644,7 +682,9 @@ fn renumber(pairs: &mut Pairs, rank: &[u32]) {
         } else {
             (pairs.i[p], pairs.j[p]) = (b, a);
             pairs.shift[p] = pairs.shift[p].map(i8::wrapping_neg);
-            pairs.shear[p] = -pairs.shear[p];
+            if let Some(s) = pairs.shear.get_mut(p.wrapping_sub(from)) {
+                *s = -*s;
+            }
         }
     }
 }
@@ -677,14 +717,19 @@ fn match_old(n: usize, old: &Pairs, fresh: &Fresh) -> Vec<u32> {
         .collect()
 }
 
-/// The new pair list `new`, with history taken from the old pairs given by `origin`
-/// (filled in place: exactly sized columns, no intermediate pieces). Bridge flags are
-/// carried when both lists have them (old pairs without flags held no bridge).
+/// The springs of every new pair from every old pair's `old`, `origin` giving each
+/// new pair's old index (`u32::MAX`: a new pair, no spring).
+fn carry_springs(old: &[DVec3], origin: &[u32]) -> Vec<DVec3> {
+    origin
+        .par_iter()
+        .map(|&o| old.get(o as usize).copied().unwrap_or(DVec3::ZERO))
+        .collect()
+}
+
+/// The new pair list `new`, with the bridge flags taken from the old pairs given by
+/// `origin` (in place) when both lists have them (old pairs without flags held no
+/// bridge).
 fn carry_history(old: &Pairs, origin: &[u32], mut new: Pairs) -> Pairs {
-    (&mut new.shear, origin)
-        .into_par_iter()
-        .filter(|(_, o)| **o != u32::MAX)
-        .for_each(|(s, &o)| *s = old.shear[o as usize]);
     if !new.bridge.is_empty() && !old.bridge.is_empty() {
         (&mut new.bridge, origin)
             .into_par_iter()

@@ -273,14 +273,42 @@ impl Simulation {
         };
         let bounds = &self.pairs.chunk_start;
         let buf = &mut self.buf;
-        let geometry = (self.capillary.is_some() && buf.normal.len() == self.pairs.len())
-            .then_some((&mut buf.normal[..], &mut buf.dist[..]));
-        dist::share_pairs(&*c, bounds, Some(&mut self.pairs.shear[..]), geometry);
+        if self.capillary.is_some() && buf.normal.len() == self.pairs.len() {
+            dist::share_geometry(&*c, bounds, (&mut buf.normal[..], &mut buf.dist[..]));
+        }
         dist::share_loads(&*c, bounds, &mut buf.load, None);
         if let Some(o) = &mut self.owner {
             let s = &mut self.state;
             let motion = vec![&mut s.pos[..], &mut s.vel, &mut s.angvel, &mut s.force];
             dist::share_motion(&*c, o, motion);
+        }
+    }
+
+    /// Make a simulation shared over ranks whole on this rank, springs included, so
+    /// that it can go on alone (a collective call: e.g. the samples of a triaxial
+    /// matrix, sheared as independent jobs, one per rank; nothing to do in one process).
+    pub fn detach(&mut self) {
+        self.complete();
+        if self.pairs.springs_window.is_some() {
+            self.pairs = self.whole_pairs();
+        }
+    }
+
+    /// The pair list with every pair's spring: on a rank of a shared sample, which keeps
+    /// its own pairs' only, gathered from every rank (a collective call).
+    pub(crate) fn whole_pairs(&self) -> Pairs {
+        let p = &self.pairs;
+        match (p.springs_window.as_ref(), dist::sample_comm()) {
+            (Some(_), Some(c)) => Pairs {
+                i: p.i.clone(),
+                j: p.j.clone(),
+                shift: p.shift.clone(),
+                shear: dist::gather_springs(&*c, &p.chunk_start, &p.shear),
+                springs_window: None,
+                bridge: p.bridge.clone(),
+                chunk_start: p.chunk_start.clone(),
+            },
+            _ => p.clone(),
         }
     }
 
@@ -356,16 +384,14 @@ impl Simulation {
         };
         let trim = geometry == Geometry::Bridgeable && self.params.trim_unbridged;
         if self.neighbours.needs_rebuild(&self.cell, trim) {
-            // The rebuild carries the springs over and reads every sphere: every rank
-            // needs all of them.
-            if let Some(c) = &comm {
-                let shear = Some(&mut self.pairs.shear[..]);
-                dist::share_pairs(&**c, &self.pairs.chunk_start, shear, None);
-                if let Some(o) = self.owner.as_mut().filter(|o| o.partial()) {
-                    let s = &mut self.state;
-                    let motion = vec![&mut s.pos[..], &mut s.vel[..], &mut s.angvel[..]];
-                    dist::share_motion(&**c, o, motion);
-                }
+            // The rebuild reads every sphere: every rank needs all of them (each carries
+            // the springs of its own pairs over itself).
+            if let Some(c) = &comm
+                && let Some(o) = self.owner.as_mut().filter(|o| o.partial())
+            {
+                let s = &mut self.state;
+                let motion = vec![&mut s.pos[..], &mut s.vel[..], &mut s.angvel[..]];
+                dist::share_motion(&**c, o, motion);
             }
             let sort = self.params.sort_interval > 0
                 && self
@@ -379,13 +405,17 @@ impl Simulation {
             let capillary = &mut self.capillary;
             // A sample shared over ranks: each searches its share of the spheres.
             let gather = comm.as_ref().map(|c| |mine| dist::share_search(&**c, mine));
+            let springs = comm.as_ref().map(|c| {
+                |old, origin: &[u32], bounds: &[u32]| dist::carry_springs(&**c, old, origin, bounds)
+            });
             let shared = comm
                 .as_ref()
-                .zip(gather.as_ref())
-                .map(|(c, g)| SharedSearch {
+                .zip(gather.as_ref().zip(springs.as_ref()))
+                .map(|(c, (g, s))| SharedSearch {
                     rank: c.rank(),
                     size: c.size(),
                     gather: g,
+                    springs: s,
                 });
             let rebuilt = self.neighbours.rebuild(
                 &mut self.state,
@@ -424,13 +454,20 @@ impl Simulation {
             &self.pairs.chunk_start[..],
         );
         let (law, state, cell) = (&self.law, &self.state, &self.cell);
-        let shear = &mut self.pairs.shear;
         let buf = &mut self.buf;
         // A sample shared over ranks: each evaluates its chunks, then all exchange.
         let owned = match &comm {
             Some(c) => dist::owned_chunks(list.3, c.rank(), c.size()),
             None => 0..list.3.len().saturating_sub(1),
         };
+        let springs = (self.pairs.springs_window.clone()).unwrap_or(0..self.pairs.len());
+        let evaluated = list.3.get(owned.start).zip(list.3.get(owned.end));
+        assert!(
+            evaluated
+                .is_none_or(|(&a, &b)| springs.start <= a as usize && b as usize <= springs.end),
+            "the springs of a sample shared over ranks, run alone: `detach` it first"
+        );
+        let shear = (&mut self.pairs.shear[..], &springs);
         let t = match &mut self.capillary {
             None => {
                 let dry = (1..list.3.len()).map(|_| Dry).collect();
@@ -438,15 +475,7 @@ impl Simulation {
                     contact::forces(law, state, cell, dt, list, shear, &mut buf.load, dry, owned);
                 if let Some(c) = &comm {
                     let load = &mut buf.load;
-                    dist::share_pass(
-                        &**c,
-                        list.3,
-                        &mut sums,
-                        (shear, Some(load)),
-                        None,
-                        owner,
-                        (false, false),
-                    );
+                    dist::share_pass(&**c, list.3, &mut sums, Some(load), None, owner);
                 }
                 self.contact_sums = PairSums::total(&sums);
                 self.capillary_sums = PairSums::default();
@@ -483,21 +512,11 @@ impl Simulation {
                     let wet = dist::WetShare {
                         parts: &mut parts[..],
                         bridge: &mut self.pairs.bridge[..],
-                        normal: &mut buf.normal[..],
-                        dist: &mut buf.dist[..],
                     };
                     // A recount step applies the bridge forces after the count: the
                     // loads travel then.
                     let load = (!exact).then_some(&mut buf.load[..]);
-                    dist::share_pass(
-                        &**c,
-                        list.3,
-                        &mut sums,
-                        (shear, load),
-                        Some(wet),
-                        owner,
-                        (false, false),
-                    );
+                    dist::share_pass(&**c, list.3, &mut sums, load, Some(wet), owner);
                     // A recount reads the normals and distances of a rank's own and
                     // crossing pairs, a formation those near the new bridges.
                     if exact {

@@ -164,7 +164,7 @@ impl Simulation {
             params: self.params,
             clump: self.clump.clone(),
             ids: self.ids.clone(),
-            pairs: self.pairs.clone(),
+            pairs: self.whole_pairs(),
             neighbours: self.neighbours.clone(),
             dt: self.dt,
             control: self.control,

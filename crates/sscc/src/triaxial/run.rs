@@ -192,12 +192,16 @@ pub fn execute<O: TriaxialObserver>(
             reference,
         };
         // The samples to shear: dry before any water, then each test suction's state
-        // of the drying path (with σs of the unsheared state).
-        let test = |sim: Simulation, spec: ShearSpec, sscc_sigma_s_kpa: f64| Pending {
-            dir: dir.join(format!("su-{}kPa", kpa_label(spec.suction))),
-            sim,
-            spec,
-            sscc_sigma_s_kpa,
+        // of the drying path (with σs of the unsheared state). Each is sheared alone
+        // (on one rank of a sample shared over ranks): made whole here.
+        let test = |mut sim: Simulation, spec: ShearSpec, sscc_sigma_s_kpa: f64| {
+            sim.detach();
+            Pending {
+                dir: dir.join(format!("su-{}kPa", kpa_label(spec.suction))),
+                sim,
+                spec,
+                sscc_sigma_s_kpa,
+            }
         };
         if ccfg.path.suctions.is_none() {
             // Dry tests only: the prepared sample, no suction path.
