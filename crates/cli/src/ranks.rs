@@ -222,6 +222,14 @@ pub fn start(cli: &mut Cli) -> Ranks {
     if ranks.size < 2 || !shares(&cli.command) {
         return ranks;
     }
+    // A panic (a bug) on one rank would leave the others waiting for it in their next
+    // exchange, and its own MPI_Finalize waiting for them: once it is reported, the
+    // whole job stops.
+    let report = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        report(info);
+        World::comm().abort(101);
+    }));
     // The ranks on this machine share its cores: each defaults to its share as threads.
     let here = World::comm().split_shared(rank as i32).size();
     sscc::limits::share_cores(here as usize);

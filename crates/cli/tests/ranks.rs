@@ -1,7 +1,8 @@
 //! Rank-count identity (the `mpi` feature, docs/distributed.md): the same inputs on 1
 //! to 4 MPI ranks (oversubscribed on a small machine) give the numbers of one process
 //! without `mpirun`, bit for bit, in every column but the wall times, resumed runs
-//! included; bad input is reported once and every rank exits.
+//! included; bad input is reported once and every rank exits; a rank that dies stops
+//! the job, the finished states kept.
 #![cfg(feature = "mpi")]
 
 use std::path::{Path, PathBuf};
@@ -29,6 +30,13 @@ fn sscc(ranks: usize, dir: &Path, args: &[&str]) -> Output {
 
 /// [`sscc`] with `mpirun`'s own options `options` too.
 fn mpirun(ranks: usize, options: &[&str], dir: &Path, args: &[&str]) -> Output {
+    command(ranks, options, dir, args)
+        .output()
+        .expect("mpirun (OpenMPI's openmpi-bin) must be installed to test the mpi feature")
+}
+
+/// The command [`mpirun`] runs.
+fn command(ranks: usize, options: &[&str], dir: &Path, args: &[&str]) -> Command {
     let mut cmd = if ranks == 0 {
         Command::new(SSCC)
     } else {
@@ -40,10 +48,21 @@ fn mpirun(ranks: usize, options: &[&str], dir: &Path, args: &[&str]) -> Output {
             .args(["-n", &ranks.to_string(), SSCC]);
         c
     };
-    cmd.args(args)
-        .current_dir(dir)
-        .output()
-        .expect("mpirun (OpenMPI's openmpi-bin) must be installed to test the mpi feature")
+    cmd.args(args).current_dir(dir);
+    cmd
+}
+
+/// The process of rank `rank` among the children of `mpirun` (process `parent`).
+fn rank_process(parent: u32, rank: usize) -> Option<u32> {
+    let children =
+        std::fs::read_to_string(format!("/proc/{parent}/task/{parent}/children")).ok()?;
+    children.split_whitespace().find_map(|pid| {
+        let env = std::fs::read(format!("/proc/{pid}/environ")).ok()?;
+        let want = format!("OMPI_COMM_WORLD_RANK={rank}");
+        env.split(|&b| b == 0)
+            .any(|v| v == want.as_bytes())
+            .then(|| pid.parse().ok())?
+    })
 }
 
 fn ok(out: Output, what: &str) -> Output {
@@ -285,4 +304,55 @@ fn bad_input_is_reported_once_and_every_rank_exits_with_code_2() {
     assert!(stderr.contains("net_stress"), "{stderr}");
     // No scratch folder of the other ranks is left behind, and nothing was written.
     assert!(!tmp.path().join("o").exists());
+}
+
+#[test]
+fn a_rank_that_dies_stops_the_job_and_the_finished_states_stay() {
+    let _one = serial();
+    let tmp = tempfile::tempdir().unwrap();
+    let cfg = fixture("wet-3000.toml");
+    let cfg = cfg.to_str().unwrap();
+    ok(
+        sscc(0, tmp.path(), &["run", cfg, "--out", "alone", "-q"]),
+        "one process",
+    );
+    let alone = table(&tmp.path().join("alone/states.csv"));
+    let mut job = command(2, &[], tmp.path(), &["run", cfg, "--out", "two", "-q"])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Rank 1 killed once the first state is written.
+    let csv = tmp.path().join("two/states.csv");
+    let start = std::time::Instant::now();
+    while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(start.elapsed().as_secs() < 300, "no state after 300 s");
+        assert!(job.try_wait().unwrap().is_none(), "the run ended first");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let rank1 = rank_process(job.id(), 1).expect("rank 1 among mpirun's children");
+    let kill = Command::new("kill")
+        .args(["-KILL", &rank1.to_string()])
+        .status();
+    assert!(kill.unwrap().success());
+    // The job stops (no rank left waiting), with the states finished before.
+    let start = std::time::Instant::now();
+    let status = loop {
+        if let Some(status) = job.try_wait().unwrap() {
+            break status;
+        }
+        assert!(
+            start.elapsed().as_secs() < 60,
+            "the job still runs 60 s after"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    };
+    assert!(!status.success(), "a killed rank's job succeeded");
+    let rows = table(&csv);
+    assert!(
+        rows.len() >= 2 && rows.len() < alone.len(),
+        "{} rows",
+        rows.len()
+    );
+    assert_eq!(rows[..], alone[..rows.len()], "the finished states");
 }
