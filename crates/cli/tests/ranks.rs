@@ -115,17 +115,34 @@ fn tables(dir: &Path) -> Vec<(PathBuf, Vec<Vec<String>>)> {
     found
 }
 
+/// The wet path's fixture, and the states of one process running it in `dir/alone`.
+fn wet_alone(dir: &Path) -> (String, Vec<Vec<String>>) {
+    let cfg = fixture("wet-3000.toml").to_str().unwrap().to_string();
+    ok(
+        sscc(0, dir, &["run", &cfg, "--out", "alone", "-q"]),
+        "one process",
+    );
+    (cfg, table(&dir.join("alone/states.csv")))
+}
+
+/// Wait until the run `child` has written its first state into `csv`.
+fn first_state(child: &mut std::process::Child, csv: &Path) {
+    let start = std::time::Instant::now();
+    while std::fs::read_to_string(csv).map_or(0, |t| t.lines().count()) < 2 {
+        assert!(start.elapsed().as_secs() < 300, "no state after 300 s");
+        if let Ok(Some(status)) = child.try_wait() {
+            panic!("the run ended before its first state was written: {status}");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
 #[test]
 fn a_wet_path_gives_the_same_states_on_one_to_four_ranks_and_resumed_on_two() {
     let _one = serial();
     let tmp = tempfile::tempdir().unwrap();
-    let cfg = fixture("wet-3000.toml");
-    let cfg = cfg.to_str().unwrap();
-    ok(
-        sscc(0, tmp.path(), &["run", cfg, "--out", "alone", "-q"]),
-        "one process",
-    );
-    let alone = table(&tmp.path().join("alone/states.csv"));
+    let (cfg, alone) = wet_alone(tmp.path());
+    let cfg = cfg.as_str();
     assert_eq!(alone.len(), 6, "five states and the header");
     for ranks in 1..=4 {
         let out = format!("ranks-{ranks}");
@@ -168,14 +185,7 @@ fn a_wet_path_gives_the_same_states_on_one_to_four_ranks_and_resumed_on_two() {
         .spawn()
         .unwrap();
     let csv = tmp.path().join("parts/states.csv");
-    let start = std::time::Instant::now();
-    while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 2 {
-        assert!(start.elapsed().as_secs() < 300, "no state after 300 s");
-        if let Ok(Some(status)) = child.try_wait() {
-            panic!("the run ended before Ctrl-C: {status}");
-        }
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    first_state(&mut child, &csv);
     let pid = child.id().to_string();
     assert!(
         Command::new("kill")
@@ -310,26 +320,15 @@ fn bad_input_is_reported_once_and_every_rank_exits_with_code_2() {
 fn a_rank_that_dies_stops_the_job_and_the_finished_states_stay() {
     let _one = serial();
     let tmp = tempfile::tempdir().unwrap();
-    let cfg = fixture("wet-3000.toml");
-    let cfg = cfg.to_str().unwrap();
-    ok(
-        sscc(0, tmp.path(), &["run", cfg, "--out", "alone", "-q"]),
-        "one process",
-    );
-    let alone = table(&tmp.path().join("alone/states.csv"));
-    let mut job = command(2, &[], tmp.path(), &["run", cfg, "--out", "two", "-q"])
+    let (cfg, alone) = wet_alone(tmp.path());
+    let mut job = command(2, &[], tmp.path(), &["run", &cfg, "--out", "two", "-q"])
         .stdout(std::process::Stdio::null())
         .stderr(std::process::Stdio::null())
         .spawn()
         .unwrap();
     // Rank 1 killed once the first state is written.
     let csv = tmp.path().join("two/states.csv");
-    let start = std::time::Instant::now();
-    while std::fs::read_to_string(&csv).map_or(0, |t| t.lines().count()) < 2 {
-        assert!(start.elapsed().as_secs() < 300, "no state after 300 s");
-        assert!(job.try_wait().unwrap().is_none(), "the run ended first");
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
+    first_state(&mut job, &csv);
     let rank1 = rank_process(job.id(), 1).expect("rank 1 among mpirun's children");
     let kill = Command::new("kill")
         .args(["-KILL", &rank1.to_string()])
