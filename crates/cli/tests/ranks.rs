@@ -262,6 +262,13 @@ fn a_triaxial_matrix_and_a_packing_are_the_same_on_one_to_three_ranks() {
             "pack on {ranks} ranks"
         );
     }
+    // Its summary line too is printed by rank 0 alone (from what every rank computed:
+    // rank 0 alone reads nothing the others must send).
+    let args: Vec<&str> = pack.iter().copied().chain(["--out", "line.txt"]).collect();
+    let printed = String::from_utf8(ok(sscc(2, tmp.path(), &args), "line").stdout).unwrap();
+    assert_eq!(printed.matches("spheres, porosity").count(), 1, "{printed}");
+    let line = std::fs::read_to_string(tmp.path().join("line.txt")).unwrap();
+    assert_eq!(line, packing, "pack on 2 ranks, summary line");
 }
 
 /// `claims.json` without its times (every key naming seconds).

@@ -490,7 +490,8 @@ impl Capillary {
         let bounds = &pairs.chunk_start;
         let window = &self.window;
         let kept = split_window(&mut self.cache, bounds, window);
-        (split_at_bounds(&mut buf.load, bounds), kept)
+        let load = PairBuffers::loads_of(&mut buf.load, buf.load_from, window);
+        (split_window(load, bounds, window), kept)
             .into_par_iter()
             .enumerate()
             .map(|(c, (force, cache))| {

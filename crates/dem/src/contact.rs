@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use crate::cell::Cell;
 use crate::material::Material;
-use crate::par::{split_at_bounds, split_window};
+use crate::par::split_window;
 use crate::prefetch::prefetch;
 use crate::state::State;
 use crate::stress::PairSums;
@@ -57,8 +57,12 @@ pub struct PairBuffers {
     pub normal: Vec<DVec3>,
     /// Centre distance |l| (m) of each bridged pair; kept like `normal`.
     pub dist: Vec<f64>,
-    /// Force and moment of each pair, side by side for the gather.
+    /// Force and moment of each pair, side by side for the gather: of every pair, or
+    /// on a rank of a sample shared over ranks of the pairs on its spheres only, in
+    /// `dist::Ownership`'s order (its own pairs from `load_from` on, then the others).
     pub load: Vec<PairLoad>,
+    /// The pair whose load is `load[0]`, the next ones following it (0 in one process).
+    pub(crate) load_from: usize,
 }
 
 /// What a pair exerts: the integrator reads both halves for each of its spheres. Six
@@ -74,8 +78,8 @@ pub struct PairLoad {
 
 impl PairBuffers {
     /// Resize to `n` pairs, with normals and distances when `geometry` is kept (their
-    /// memory is released otherwise).
-    pub fn resize(&mut self, n: usize, geometry: bool) {
+    /// memory is released otherwise), and `loads` loads from pair `load_from` on.
+    pub(crate) fn resize(&mut self, n: usize, geometry: bool, (loads, load_from): (usize, usize)) {
         let m = if geometry { n } else { 0 };
         self.normal.resize(m, DVec3::ZERO);
         self.dist.resize(m, 0.0);
@@ -83,7 +87,17 @@ impl PairBuffers {
             self.normal.shrink_to_fit();
             self.dist.shrink_to_fit();
         }
-        self.load.resize(n, PairLoad::default());
+        self.load.resize(loads, PairLoad::default());
+        self.load_from = load_from;
+    }
+
+    /// The loads `load` (from pair `load_from` on) of the pairs `window`.
+    pub(crate) fn loads_of<'a>(
+        load: &'a mut [PairLoad],
+        load_from: usize,
+        window: &Range<usize>,
+    ) -> &'a mut [PairLoad] {
+        &mut load[window.start - load_from..window.end - load_from]
     }
 }
 
@@ -370,7 +384,8 @@ fn chunk_forces_from<S: PairStage>(
 /// evaluated; returns the sums of each chunk and the stages. The list is given as its
 /// i, j, image shifts and chunk bounds, and its tangential springs `shear` of the pairs
 /// `springs` (a run of whole chunks holding the `owned` ones; the stages may hold its
-/// bridge flags). `dt` is the time over which the relative velocity
+/// bridge flags), and the loads `load` of the pairs `loads` (a run of whole chunks too).
+/// `dt` is the time over which the relative velocity
 /// advances the springs (0 re-evaluates forces without advancing history). Only the
 /// chunks in `owned` are evaluated (all of them in one process; a rank's share of them
 /// when the sample is shared over ranks, `dist`): the others are left as they are,
@@ -383,13 +398,13 @@ pub(crate) fn forces<S: PairStage + Send>(
     dt: f64,
     (pi, pj, ps, bounds): PairList,
     (shear, springs): (&mut [DVec3], &Range<usize>),
-    load: &mut [PairLoad],
+    (load, loads): (&mut [PairLoad], &Range<usize>),
     stages: Vec<S>,
     owned: Range<usize>,
 ) -> (Vec<PairSums>, Vec<S>) {
     let parts: Vec<(PairSums, S)> = (
         split_window(shear, bounds, springs),
-        split_at_bounds(load, bounds),
+        split_window(load, bounds, loads),
         stages,
     )
         .into_par_iter()

@@ -33,7 +33,7 @@ use glam::DVec3;
 
 use crate::capillary::ChunkBridges;
 use crate::contact::PairLoad;
-use crate::neighbours::{Fresh, OldSprings};
+use crate::neighbours::{Adjacency, Fresh, OldSprings};
 use crate::stress::PairSums;
 use crate::wire::{Reader, Wire};
 
@@ -213,14 +213,6 @@ static SCRATCH: Mutex<Scratch> = Mutex::new(Scratch {
 /// Bytes a [`Wire`] takes for one [`PairSums`].
 const SUMS_BYTES: usize = 13 * 8;
 
-/// A slice of pair loads as the six f64 of each, in place.
-fn load_f64s(v: &mut [PairLoad]) -> &mut [f64] {
-    const _: () = assert!(size_of::<PairLoad>() == 6 * 8 && align_of::<PairLoad>() == 8);
-    // SAFETY: `PairLoad` is `repr(C)` of two `DVec3`, each `repr(C)` of three f64 (the
-    // assertion above: no padding), and every bit pattern is a valid f64.
-    unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<f64>(), v.len() * 6) }
-}
-
 /// A slice of vectors as the three f64 of each, in place.
 fn vec3_f64s(v: &mut [DVec3]) -> &mut [f64] {
     const _: () = assert!(size_of::<DVec3>() == 3 * 8 && align_of::<DVec3>() == 8);
@@ -255,44 +247,56 @@ pub(crate) struct WetShare<'a> {
 }
 
 /// After a contact pass in which each rank evaluated its [`owned_chunks`], give every
-/// rank what every later stage reads of every chunk: its sums and, given `load`, its
-/// pairs' loads ([`share_loads`] with `cross`; a step that applies the bridge forces
-/// after the pass shares them after that), and with `wet`, its bridges formed and
-/// broken (each rank sets the bridge flags of the others' pairs from them: a flag
-/// changes exactly when its pair's bridge forms or breaks). Every rank then holds the
-/// arrays of a one-process pass that it reads; the springs never travel here (each rank
-/// keeps those of its pairs, [`carry_springs`]), nor the capillary caches. The
-/// per-chunk parts travel as bytes in one all-gather.
+/// rank what every later stage reads of every chunk: its sums and, given `load`, the
+/// loads of the other ranks' pairs on this rank's spheres ([`share_cross`]; a step that
+/// applies the bridge forces after the pass shares them after that), and with `wet`,
+/// its bridges formed and broken (each rank sets the bridge flags of the others' pairs
+/// from them: a flag changes exactly when its pair's bridge forms or breaks). Every
+/// rank then holds the arrays of a one-process pass that it reads; the springs never
+/// travel here (each rank keeps those of its pairs, [`carry_springs`]), nor the
+/// capillary caches. The per-chunk parts travel as bytes in one all-gather.
 pub(crate) fn share_pass(
     comm: &dyn Comm,
-    bounds: &[u32],
+    (bounds, own): (&[u32], &Ownership),
     sums: &mut [PairSums],
     load: Option<&mut [PairLoad]>,
     mut wet: Option<WetShare>,
-    cross: Option<&Ownership>,
 ) {
     if bounds.is_empty() {
         return;
     }
     share_sums(comm, bounds, sums, wet.as_mut());
     if let Some(load) = load {
-        share_loads(comm, bounds, load, cross);
+        share_cross(comm, own, load);
     }
 }
 
-/// Give each rank the loads of the pairs of [`owned_chunks`] (evaluated by their rank)
-/// that it reads: with `cross`, those on its own spheres ([`share_cross`]); without,
-/// every pair's.
-pub(crate) fn share_loads(
-    comm: &dyn Comm,
-    bounds: &[u32],
-    load: &mut [PairLoad],
-    cross: Option<&Ownership>,
-) {
-    match cross {
-        Some(own) => share_cross(comm, own, load),
-        None => share_parts(comm, load_f64s(load), &pair_parts(bounds, comm.size()), 6),
+/// Every pair's load, in order, from the loads `load` this rank keeps ([`Ownership`]:
+/// each rank's own pairs' travel, one all-gather), counted in [`traffic`]: what
+/// contact records read, or a sample going on alone.
+pub(crate) fn gather_loads(comm: &dyn Comm, own: &Ownership, load: &[PairLoad]) -> Vec<PairLoad> {
+    let me = comm.rank();
+    let mine = own.pairs[me].start - own.loads.start..own.pairs[me].end - own.loads.start;
+    let lens: Vec<usize> = own.pairs.iter().map(|r| r.len() * 48).collect();
+    let t0 = Instant::now();
+    let mut out = Wire(Vec::with_capacity(mine.len() * 48));
+    for l in &load[mine] {
+        out.vec3(l.force);
+        out.vec3(l.moment);
     }
+    let t1 = Instant::now();
+    let (mut all, mut at) = (Vec::new(), Vec::new());
+    comm.all_gather_into(&out.0, Some(&lens), &mut all, &mut at);
+    let t2 = Instant::now();
+    let mut r = Reader(&all);
+    let every = (0..all.len() / 48)
+        .map(|_| PairLoad {
+            force: r.vec3(),
+            moment: r.vec3(),
+        })
+        .collect();
+    count(out.0.len(), (t0, t1, t2, Instant::now()));
+    every
 }
 
 /// Give every rank every rank's sums of its [`owned_chunks`] and, with `wet`, their
@@ -544,6 +548,8 @@ pub(crate) struct Ownership {
     key: (u64, usize, usize),
     /// Each rank's spheres.
     spheres: Vec<Range<usize>>,
+    /// Each rank's pairs ([`owned_chunks`]).
+    pairs: Vec<Range<usize>>,
     /// The pairs this rank evaluates whose loads each rank needs (ascending).
     send: Vec<Vec<u32>>,
     /// The pairs each rank evaluates whose loads this rank needs (ascending).
@@ -555,6 +561,16 @@ pub(crate) struct Ownership {
     /// Whether the other ranks' spheres are current here only in this rank's halo
     /// (after [`share_halo`]; all of them after [`share_motion`]).
     partial: bool,
+    /// The pairs whose loads this rank keeps, in order: `loads.start..` those of its
+    /// own spheres as i (its first sphere's from the previous rank among them) and its
+    /// own pairs, then `others` (the pairs of its spheres as j before them, ascending).
+    loads: Range<usize>,
+    others: Vec<u32>,
+    /// Where the loads of `send` and `recv` are here.
+    send_at: Vec<Vec<u32>>,
+    recv_at: Vec<Vec<u32>>,
+    /// The adjacency of this rank's spheres, from its first, into its loads.
+    adjacency: Adjacency,
 }
 
 impl Ownership {
@@ -565,7 +581,7 @@ impl Ownership {
         old: Option<Ownership>,
         comm: &dyn Comm,
         (i, j, bounds): (&[u32], &[u32], &[u32]),
-        n: usize,
+        (n, adjacency): (usize, &Adjacency),
         build: u64,
     ) -> Ownership {
         let (me, size) = (comm.rank(), comm.size());
@@ -622,15 +638,75 @@ impl Ownership {
             list.sort_unstable();
             list.dedup();
         }
+        // The loads kept here: from the first pair of the first own sphere as i to the
+        // end of the own pairs, then the own spheres' pairs as j before that.
+        let (first, end) = (spheres[me].start, spheres[me].end);
+        let start = if first < n {
+            adjacency.as_i_start[first] as usize
+        } else {
+            pairs[me].end
+        };
+        let loads = start.min(pairs[me].start)..pairs[me].end;
+        let rows = adjacency.as_j_start[first] as usize..adjacency.as_j_start[end] as usize;
+        let mut others: Vec<u32> = (adjacency.as_j[rows.clone()].iter())
+            .copied()
+            .filter(|&p| (p as usize) < loads.start)
+            .collect();
+        others.sort_unstable();
+        others.dedup();
+        let at = |p: u32| -> u32 {
+            let p = p as usize;
+            if loads.contains(&p) {
+                (p - loads.start) as u32
+            } else {
+                let k = others.binary_search(&(p as u32)).expect("a load kept here");
+                (loads.len() + k) as u32
+            }
+        };
+        let send_at = send
+            .iter()
+            .map(|l| l.iter().map(|&p| at(p)).collect())
+            .collect();
+        let recv_at = recv
+            .iter()
+            .map(|l| l.iter().map(|&p| at(p)).collect())
+            .collect();
+        let base = adjacency.as_j_start[first];
+        let own = Adjacency {
+            as_i_start: (adjacency.as_i_start[first..=end].iter())
+                .map(|&s| s - loads.start as u32)
+                .collect(),
+            as_j_start: (adjacency.as_j_start[first..=end].iter())
+                .map(|&s| s - base)
+                .collect(),
+            as_j: adjacency.as_j[rows].iter().map(|&p| at(p)).collect(),
+        };
         Ownership {
             key,
             spheres,
+            pairs,
             send,
             recv,
             halo_out,
             halo_in,
             partial: false,
+            loads,
+            others,
+            send_at,
+            recv_at,
+            adjacency: own,
         }
+    }
+
+    /// How many loads this rank keeps and the pair of the first ([`PairBuffers`]'s
+    /// layout, `crate::contact`).
+    pub(crate) fn load_layout(&self) -> (usize, usize) {
+        (self.loads.len() + self.others.len(), self.loads.start)
+    }
+
+    /// The adjacency of this rank's spheres (from its first) into its loads.
+    pub(crate) fn adjacency(&self) -> &Adjacency {
+        &self.adjacency
     }
 
     /// Whether spheres outside this rank's halo are out of date here ([`share_halo`]
@@ -659,7 +735,8 @@ pub(crate) fn share_cross(comm: &dyn Comm, own: &Ownership, load: &mut [PairLoad
             moment: DVec3::new(v[3], v[4], v[5]),
         };
     };
-    let received = cross_values(comm, own, 6, (load, put, get));
+    let lists = (&own.send_at[..], &own.recv_at[..]);
+    let received = cross_values(comm, lists, 6, (load, put, get));
     LOADS.fetch_add(received as u64, Ordering::Relaxed);
 }
 
@@ -678,18 +755,19 @@ pub(crate) fn share_cross_geometry(
     let get = |(normal, dist): &mut Geometry, p: usize, v: &[f64]| {
         (normal[p], dist[p]) = (DVec3::new(v[0], v[1], v[2]), v[3]);
     };
-    cross_values(comm, own, 4, (geometry, put, get));
+    cross_values(comm, (&own.send, &own.recv), 4, (geometry, put, get));
 }
 
 /// One send-receive round per other rank: the `width` values `put` writes from `data`
 /// for each pair this rank evaluates that the other's spheres need, read back into
-/// `data` by `get` for each pair it receives ([`Ownership`]'s lists), counted in
-/// [`traffic`]; returns the pairs received. A pair whose values are all zero bits (a
+/// `data` by `get` for each pair it receives ([`Ownership`]'s lists `send`, `recv`, as
+/// the places in `data` of those pairs), counted in [`traffic`]; returns the pairs
+/// received. A pair whose values are all zero bits (a
 /// listed pair carrying no force) does not travel: each run of 64 pairs is preceded by
 /// a mask of those that do, and `get` reads zeros for the others (the same bits).
 fn cross_values<T>(
     comm: &dyn Comm,
-    own: &Ownership,
+    (send_at, recv_at): (&[Vec<u32>], &[Vec<u32>]),
     width: usize,
     (mut data, put, get): (
         T,
@@ -706,7 +784,7 @@ fn cross_values<T>(
     for k in 1..size {
         let (to, from) = ((me + k) % size, (me + size - k) % size);
         send.clear();
-        for run in own.send[to].chunks(64) {
+        for run in send_at[to].chunks(64) {
             let at = send.len();
             send.push(0.0);
             let mut mask = 0u64;
@@ -723,7 +801,7 @@ fn cross_values<T>(
         }
         // One value more than the pairs': no message is empty.
         send.push(0.0);
-        let list = &own.recv[from];
+        let list = &recv_at[from];
         recv.resize(list.len().div_ceil(64) + list.len() * width + 1, 0.0);
         comm.send_receive(to, send, from, recv);
         let mut at = 0;
@@ -814,31 +892,66 @@ pub(crate) fn share_halo(
 }
 
 /// Every rank's lengths `(spheres, pairs)` (of its own spheres' resultants and its own
-/// pairs' forces), each kind concatenated in rank order: in one process's order, as the
-/// ranks' spheres and pairs are contiguous and ascending. Counted in [`traffic`].
+/// pairs' forces) in one buffer, counted in [`traffic`]: [`Lengths`] reads each kind
+/// in rank order, one process's order, as the ranks' spheres and pairs are contiguous
+/// and ascending.
 pub(crate) fn gather_lengths(
     comm: &dyn Comm,
-    (spheres, pairs): (Vec<f64>, Vec<f64>),
-) -> (Vec<f64>, Vec<f64>) {
+    spheres: impl Iterator<Item = f64>,
+    pairs: impl Iterator<Item = f64>,
+) -> Lengths {
     let t0 = Instant::now();
-    let mut out = Wire(Vec::with_capacity(8 * (1 + spheres.len() + pairs.len())));
-    out.u64(spheres.len() as u64);
-    for &v in spheres.iter().chain(&pairs) {
+    let mut out = Wire(vec![0; 8]);
+    for v in spheres {
+        out.f64(v);
+    }
+    let k = (out.0.len() / 8 - 1) as u64;
+    out.0[..8].copy_from_slice(&k.to_le_bytes());
+    for v in pairs {
         out.f64(v);
     }
     let t1 = Instant::now();
-    let (mut all, mut at) = (Vec::new(), Vec::new());
-    comm.all_gather_into(&out.0, None, &mut all, &mut at);
+    let mut lengths = Lengths::default();
+    comm.all_gather_into(&out.0, None, &mut lengths.all, &mut lengths.at);
     let t2 = Instant::now();
-    let (mut s, mut p) = (Vec::new(), Vec::new());
-    for range in &at {
-        let mut r = Reader(&all[range.clone()]);
-        let (k, values) = (r.u64() as usize, range.len() / 8 - 1);
-        s.extend((0..k).map(|_| r.f64()));
-        p.extend((k..values).map(|_| r.f64()));
+    count(out.0.len(), (t0, t1, t2, t2));
+    lengths
+}
+
+/// Every rank's lengths as [`gather_lengths`] gathered them: each rank's sphere count
+/// (u64), its spheres' lengths, then its pairs' (f64).
+#[derive(Default)]
+pub(crate) struct Lengths {
+    all: Vec<u8>,
+    at: Vec<Range<usize>>,
+}
+
+impl Lengths {
+    /// The spheres' lengths, in rank order.
+    pub(crate) fn spheres(&self) -> impl Iterator<Item = f64> + '_ {
+        self.parts()
+            .flat_map(|(s, _)| s.chunks_exact(8).map(f64_of))
     }
-    count(out.0.len(), (t0, t1, t2, Instant::now()));
-    (s, p)
+
+    /// The pairs' lengths, in rank order.
+    pub(crate) fn pairs(&self) -> impl Iterator<Item = f64> + '_ {
+        self.parts()
+            .flat_map(|(_, p)| p.chunks_exact(8).map(f64_of))
+    }
+
+    /// Each rank's bytes of sphere lengths and of pair lengths.
+    fn parts(&self) -> impl Iterator<Item = (&[u8], &[u8])> + '_ {
+        self.at.iter().map(|r| {
+            let (k, rest) = self.all[r.clone()].split_at(8);
+            let k = u64::from_le_bytes(k.try_into().expect("8 bytes")) as usize;
+            rest.split_at(8 * k)
+        })
+    }
+}
+
+/// The f64 of 8 little-endian bytes.
+fn f64_of(b: &[u8]) -> f64 {
+    f64::from_le_bytes(b.try_into().expect("8 bytes"))
 }
 
 #[cfg(test)]
@@ -887,9 +1000,16 @@ mod tests {
             }
         }
         let bounds = crate::par::fixed_bounds(i.len());
+        let list = crate::neighbours::Pairs {
+            i: i.clone(),
+            j: j.clone(),
+            ..Default::default()
+        };
+        let adjacency = Adjacency::build(n as usize, &list);
         for size in 1..=4 {
+            let spheres = (n as usize, &adjacency);
             let own: Vec<Ownership> = (0..size)
-                .map(|r| Ownership::of(None, &Place(r, size), (&i, &j, &bounds), n as usize, 1))
+                .map(|r| Ownership::of(None, &Place(r, size), (&i, &j, &bounds), spheres, 1))
                 .collect();
             // The spheres are cut once, in order, where each rank's pairs start.
             let spheres = &own[0].spheres;
@@ -945,6 +1065,45 @@ mod tests {
                         assert!(here, "size {size}: pair {p} missing on rank {r}");
                     }
                 }
+                // The loads r keeps: its own pairs' where the contact pass writes them,
+                // and its spheres' adjacency into them lists the same pairs in order.
+                let o = &own[r];
+                let pair_at = |k: u32| match (k as usize).checked_sub(o.loads.len()) {
+                    None => o.loads.start + k as usize,
+                    Some(x) => o.others[x] as usize,
+                };
+                assert!(o.loads.start <= pairs[r].start && o.loads.end == pairs[r].end);
+                for (q, list) in o.recv.iter().enumerate() {
+                    let back: Vec<usize> = o.recv_at[q].iter().map(|&k| pair_at(k)).collect();
+                    let want: Vec<usize> = list.iter().map(|&p| p as usize).collect();
+                    assert_eq!(back, want, "size {size}: loads {q} → {r}");
+                }
+                for (q, list) in o.send.iter().enumerate() {
+                    let back: Vec<usize> = o.send_at[q].iter().map(|&k| pair_at(k)).collect();
+                    let want: Vec<usize> = list.iter().map(|&p| p as usize).collect();
+                    assert_eq!(back, want, "size {size}: loads {r} → {q}");
+                }
+                let first = spheres[r].start;
+                for s in spheres[r].clone() {
+                    let (a, k) = (&adjacency, s - first);
+                    let rows = |st: &[u32], x: usize| st[x] as usize..st[x + 1] as usize;
+                    let as_j: Vec<usize> = o.adjacency.as_j[rows(&o.adjacency.as_j_start, k)]
+                        .iter()
+                        .map(|&q| pair_at(q))
+                        .collect();
+                    let want: Vec<usize> = a.as_j[rows(&a.as_j_start, s)]
+                        .iter()
+                        .map(|&p| p as usize)
+                        .collect();
+                    assert_eq!(as_j, want, "size {size}: sphere {s} as j on rank {r}");
+                    let as_i = rows(&o.adjacency.as_i_start, k);
+                    let want = rows(&a.as_i_start, s);
+                    assert_eq!(
+                        (as_i.start + o.loads.start)..(as_i.end + o.loads.start),
+                        want,
+                        "size {size}: sphere {s} as i on rank {r}"
+                    );
+                }
             }
         }
     }
@@ -969,28 +1128,7 @@ mod tests {
     }
 
     #[test]
-    fn loads_and_vectors_are_shared_as_their_f64_in_order() {
-        let mut loads = [PairLoad {
-            force: DVec3::new(-0.0, 1e-310, 3.0),
-            moment: DVec3::new(f64::INFINITY, 5.0, -6.0),
-        }; 2];
-        loads[1].moment.z = 7.0;
-        let bits: Vec<u64> = load_f64s(&mut loads).iter().map(|x| x.to_bits()).collect();
-        let want = [
-            -0.0,
-            1e-310,
-            3.0,
-            f64::INFINITY,
-            5.0,
-            -6.0,
-            -0.0,
-            1e-310,
-            3.0,
-            f64::INFINITY,
-            5.0,
-            7.0,
-        ];
-        assert_eq!(bits, want.map(f64::to_bits));
+    fn vectors_are_shared_as_their_f64_in_order() {
         let mut v = [DVec3::new(1.0, 2.0, 3.0), DVec3::new(4.0, 5.0, 6.0)];
         vec3_f64s(&mut v)[4] = -5.0;
         assert_eq!(v[1], DVec3::new(4.0, -5.0, 6.0));

@@ -28,8 +28,12 @@ pub struct StepInput<'a> {
     pub dt: f64,
     /// Cundall damping coefficient.
     pub damping: f64,
-    /// Per-sphere pair entries.
+    /// Per-sphere pair entries, of the spheres from `adjacency_first` on, indexing
+    /// `pair_load`.
     pub adjacency: &'a Adjacency,
+    /// The first sphere `adjacency` lists (0: all of them; a rank of a sample shared
+    /// over ranks lists its own spheres, `dist::Ownership`).
+    pub adjacency_first: usize,
     /// Force (on j) and moment of each pair.
     pub pair_load: &'a [PairLoad],
     /// Positions at the last neighbour-list build.
@@ -264,11 +268,12 @@ impl<'a> Loads<'a> {
     /// The loads of spheres `range`.
     fn new(input: &StepInput<'a>, range: std::ops::Range<usize>) -> Self {
         let adj = input.adjacency;
+        let rows = range.start - input.adjacency_first..=range.end - input.adjacency_first;
         Loads {
             pair_load: input.pair_load,
             as_j: &adj.as_j,
-            as_j_start: &adj.as_j_start[range.start..=range.end],
-            as_i_start: &adj.as_i_start[range.start..=range.end],
+            as_j_start: &adj.as_j_start[rows.clone()],
+            as_i_start: &adj.as_i_start[rows],
         }
     }
 
@@ -385,6 +390,7 @@ mod tests {
             dt: 1e-6,
             damping: 0.2,
             adjacency: &adjacency,
+            adjacency_first: 0,
             pair_load: &load,
             reference: &reference,
             reference_size: DVec3::splat(0.99e-2),

@@ -97,7 +97,8 @@ pub struct Adjacency {
 }
 
 impl Adjacency {
-    fn build(n: usize, pairs: &Pairs) -> Self {
+    /// The adjacency of the list `pairs` over `n` spheres.
+    pub(crate) fn build(n: usize, pairs: &Pairs) -> Self {
         let (as_j_start, as_j) = group_by(n, pairs.len(), |p| pairs.j[p] as usize);
         Adjacency {
             as_i_start: group_starts(n, pairs.i.iter().map(|&i| i as usize)),

@@ -33,29 +33,38 @@ impl Simulation {
     /// Unbalanced-force ratio: mean resultant force on spheres over mean interaction
     /// force (pairs carrying contact or capillary force); infinite when none does.
     ///
-    /// After [`Simulation::advance`] on a sample shared over ranks, a collective call:
-    /// each rank's lengths of its own spheres' resultants and pairs' forces travel, and
-    /// every rank adds them in one process's order (the same bits).
+    /// On a sample shared over ranks, after [`Simulation::advance`], a collective call:
+    /// each rank's lengths of its own spheres' resultants and own pairs' forces travel,
+    /// and every rank adds them in one process's order (the same bits); after
+    /// [`Simulation::complete`] the value it computed so.
     pub fn unbalanced_force_ratio(&self) -> f64 {
-        let n = self.state.len();
         match dist::sample_comm().zip(self.owner.as_ref()) {
-            Some((c, o)) if self.pending => {
-                let (first, end) = o.own_spheres(&*c);
-                let pairs = dist::owned_pairs(Some(&*c), &self.pairs.chunk_start);
-                let mine = (
-                    resultants(&self.state.force[first..end]).collect(),
-                    carrying(&self.buf.load[pairs]).collect(),
-                );
-                let (spheres, loads) = dist::gather_lengths(&*c, mine);
-                unbalanced_ratio(n, spheres.into_iter(), loads.into_iter())
+            Some(_) if !self.pending => self.unbalanced,
+            Some((c, o)) => self.shared_unbalanced(&*c, o),
+            None => {
+                let n = self.state.len();
+                unbalanced_ratio(n, resultants(&self.state.force), carrying(&self.buf.load))
             }
-            _ => unbalanced_ratio(n, resultants(&self.state.force), carrying(&self.buf.load)),
         }
     }
 
-    /// Touching pairs of the last evaluated interactions, by input ids (i < j), sorted.
+    /// [`Simulation::unbalanced_force_ratio`] of a sample shared over `comm` (a
+    /// collective call).
+    pub(crate) fn shared_unbalanced(&self, comm: &dyn dist::Comm, own: &dist::Ownership) -> f64 {
+        let (first, end) = own.own_spheres(comm);
+        let pairs = dist::owned_pairs(Some(comm), &self.pairs.chunk_start);
+        let from = self.buf.load_from;
+        let load = &self.buf.load[pairs.start - from..pairs.end - from];
+        let spheres = resultants(&self.state.force[first..end]);
+        let lengths = dist::gather_lengths(comm, spheres, carrying(load));
+        unbalanced_ratio(self.state.len(), lengths.spheres(), lengths.pairs())
+    }
+
+    /// Touching pairs of the last evaluated interactions, by input ids (i < j), sorted
+    /// (on a sample shared over ranks a collective call: the loads are gathered).
     pub fn contacts(&self) -> Vec<ContactRecord> {
         self.assert_whole();
+        let load = self.whole_loads();
         let mut out: Vec<ContactRecord> = (0..self.pairs.len())
             .filter_map(|p| {
                 let (i, j) = (self.pairs.i[p], self.pairs.j[p]);
@@ -69,12 +78,22 @@ impl Simulation {
                     j: i.max(j),
                     normal: normal * sign,
                     overlap: ri + rj - d,
-                    force: self.buf.load[p].force * sign,
+                    force: load[p].force * sign,
                 })
             })
             .collect();
         out.sort_by_key(|c| (c.i, c.j));
         out
+    }
+
+    /// Every pair's load of the last evaluated interactions: on a rank of a sample
+    /// shared over ranks, which keeps those on its spheres only, gathered from every
+    /// rank (a collective call: [`Simulation::contacts`] too).
+    pub(crate) fn whole_loads(&self) -> std::borrow::Cow<'_, [PairLoad]> {
+        match dist::sample_comm().zip(self.owner.as_ref()) {
+            Some((c, o)) => dist::gather_loads(&*c, o, &self.buf.load).into(),
+            None => self.buf.load[..].into(),
+        }
     }
 
     /// Coordination number 2·(touching pairs)/(spheres).

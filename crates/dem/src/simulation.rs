@@ -134,6 +134,9 @@ pub struct Simulation {
     /// spheres and pairs are current here only where this rank reads them, until
     /// [`Simulation::complete`].
     pub(crate) pending: bool,
+    /// The unbalanced-force ratio of a shared sample, computed by every rank together
+    /// at [`Simulation::complete`] (so that any rank may read it alone).
+    pub(crate) unbalanced: f64,
 }
 
 pub(crate) fn check_material(m: &Material) -> Result<(), SimError> {
@@ -222,6 +225,7 @@ impl Simulation {
             capillary: None,
             owner: None,
             pending: false,
+            unbalanced: f64::INFINITY,
         };
         sim.dt = sim.critical_time_step() * params.dt_safety;
         Ok(sim)
@@ -276,11 +280,13 @@ impl Simulation {
         if self.capillary.is_some() && buf.normal.len() == self.pairs.len() {
             dist::share_geometry(&*c, bounds, (&mut buf.normal[..], &mut buf.dist[..]));
         }
-        dist::share_loads(&*c, bounds, &mut buf.load, None);
         if let Some(o) = &mut self.owner {
             let s = &mut self.state;
             let motion = vec![&mut s.pos[..], &mut s.vel, &mut s.angvel, &mut s.force];
             dist::share_motion(&*c, o, motion);
+        }
+        if let Some(o) = &self.owner {
+            self.unbalanced = self.shared_unbalanced(&*c, o);
         }
     }
 
@@ -291,6 +297,11 @@ impl Simulation {
         self.complete();
         if self.pairs.springs_window.is_some() {
             self.pairs = self.whole_pairs();
+        }
+        if self.owner.is_some() {
+            self.buf.load = self.whole_loads().into_owned();
+            self.buf.load_from = 0;
+            self.owner = None;
         }
     }
 
@@ -332,18 +343,18 @@ impl Simulation {
         let t = self.timers.lap(Stage::Cell, t);
         let comm = dist::sample_comm();
         let (reference, reference_size) = self.neighbours.reference();
+        // A sample shared over ranks: each advances its own spheres from the loads it
+        // keeps, then all exchange.
+        let shared = comm.as_ref().zip(self.owner.as_ref());
         let input = StepInput {
             dt: self.dt,
             damping: self.material.damping,
-            adjacency: self.neighbours.adjacency(),
+            adjacency: shared.map_or(self.neighbours.adjacency(), |(_, o)| o.adjacency()),
+            adjacency_first: shared.map_or(0, |(c, o)| o.own_spheres(&**c).0),
             pair_load: &self.buf.load,
             reference,
             reference_size,
-            // A sample shared over ranks: each advances its own spheres, then all exchange.
-            owned: comm
-                .as_ref()
-                .zip(self.owner.as_ref())
-                .map(|(c, o)| o.own_spheres(&**c)),
+            owned: shared.map(|(c, o)| o.own_spheres(&**c)),
         };
         let mut max2 = integrator::step(&mut self.state, &mut self.cell, &input);
         if let (Some(c), Some(o)) = (&comm, &mut self.owner) {
@@ -393,6 +404,9 @@ impl Simulation {
                 let motion = vec![&mut s.pos[..], &mut s.vel[..], &mut s.angvel[..]];
                 dist::share_motion(&**c, o, motion);
             }
+            // The ownership is made anew for the new list: its memory is free for the
+            // build (peak resident memory).
+            self.owner = None;
             let sort = self.params.sort_interval > 0
                 && self
                     .neighbours
@@ -435,16 +449,21 @@ impl Simulation {
                 order::permute(&mut self.ids, perm);
             }
         }
-        self.buf.resize(self.pairs.len(), self.capillary.is_some());
         if let Some(c) = &comm {
             let list = (
                 &self.pairs.i[..],
                 &self.pairs.j[..],
                 &self.pairs.chunk_start[..],
             );
-            let (n, build) = (self.state.len(), self.neighbours.rebuilds());
-            self.owner = Some(dist::Ownership::of(self.owner.take(), &**c, list, n, build));
+            let spheres = (self.state.len(), self.neighbours.adjacency());
+            let build = self.neighbours.rebuilds();
+            let o = dist::Ownership::of(self.owner.take(), &**c, list, spheres, build);
+            self.owner = Some(o);
         }
+        // A rank of a shared sample keeps the loads of the pairs on its spheres only.
+        let layout = (self.owner.as_ref()).map_or((self.pairs.len(), 0), |o| o.load_layout());
+        self.buf
+            .resize(self.pairs.len(), self.capillary.is_some(), layout);
         let owner = self.owner.as_ref();
         let t = self.timers.lap(Stage::Neighbours, t);
         let list = (
@@ -468,14 +487,18 @@ impl Simulation {
             "the springs of a sample shared over ranks, run alone: `detach` it first"
         );
         let shear = (&mut self.pairs.shear[..], &springs);
+        let window = (list.3.get(owned.start).zip(list.3.get(owned.end)))
+            .map_or(0..0, |(&a, &b)| a as usize..b as usize);
         let t = match &mut self.capillary {
             None => {
                 let dry = (1..list.3.len()).map(|_| Dry).collect();
+                let load = PairBuffers::loads_of(&mut buf.load, buf.load_from, &window);
+                let load = (load, &window);
                 let (mut sums, _) =
-                    contact::forces(law, state, cell, dt, list, shear, &mut buf.load, dry, owned);
-                if let Some(c) = &comm {
-                    let load = &mut buf.load;
-                    dist::share_pass(&**c, list.3, &mut sums, Some(load), None, owner);
+                    contact::forces(law, state, cell, dt, list, shear, load, dry, owned);
+                if let Some((c, o)) = comm.as_ref().zip(owner) {
+                    let load = Some(&mut buf.load[..]);
+                    dist::share_pass(&**c, (list.3, o), &mut sums, load, None);
                 }
                 self.contact_sums = PairSums::total(&sums);
                 self.capillary_sums = PairSums::default();
@@ -485,8 +508,7 @@ impl Simulation {
                 // The bridges are formed, broken and (but in a recount step) their
                 // forces applied inside the contact pass, pair by pair; the contact
                 // timer holds both.
-                let window = dist::owned_pairs(comm.as_deref(), list.3);
-                let exact = cap.begin(list.0.len(), recount_fusion, window);
+                let exact = cap.begin(list.0.len(), recount_fusion, window.clone());
                 let stages = cap.chunk_stages(
                     &state.radius,
                     geometry,
@@ -503,12 +525,15 @@ impl Simulation {
                     dt,
                     list,
                     shear,
-                    &mut buf.load,
+                    (
+                        PairBuffers::loads_of(&mut buf.load, buf.load_from, &window),
+                        &window,
+                    ),
                     stages,
                     owned.clone(),
                 );
                 let mut parts: Vec<_> = stages.into_iter().map(ChunkStage::done).collect();
-                if let Some(c) = &comm {
+                if let Some((c, o)) = comm.as_ref().zip(owner) {
                     let wet = dist::WetShare {
                         parts: &mut parts[..],
                         bridge: &mut self.pairs.bridge[..],
@@ -516,12 +541,12 @@ impl Simulation {
                     // A recount step applies the bridge forces after the count: the
                     // loads travel then.
                     let load = (!exact).then_some(&mut buf.load[..]);
-                    dist::share_pass(&**c, list.3, &mut sums, load, Some(wet), owner);
+                    dist::share_pass(&**c, (list.3, o), &mut sums, load, Some(wet));
                     // A recount reads the normals and distances of a rank's own and
                     // crossing pairs, a formation those near the new bridges.
                     if exact {
                         let g = (&mut buf.normal[..], &mut buf.dist[..]);
-                        dist::share_cross_geometry(&**c, self.owner.as_ref().expect("owner"), g);
+                        dist::share_cross_geometry(&**c, o, g);
                     } else if parts.iter().any(|p| !p.formed().is_empty()) {
                         // Only the bridges near the new ones are counted.
                         let formed: Vec<u32> = parts
@@ -552,11 +577,10 @@ impl Simulation {
                 let shape = (adjacency, shared);
                 let list = (&state.radius[..], &self.pairs);
                 let mut sums = cap.finish(exact, parts, list, buf, shape);
-                if let Some(c) = comm.as_ref().filter(|_| exact) {
+                if let Some((c, o)) = comm.as_ref().zip(self.owner.as_ref()).filter(|_| exact) {
                     // Each rank applied the forces of its own pairs' bridges.
-                    let bounds = &self.pairs.chunk_start;
-                    dist::share_sums(&**c, bounds, &mut sums, None);
-                    dist::share_loads(&**c, bounds, &mut buf.load, self.owner.as_ref());
+                    dist::share_sums(&**c, &self.pairs.chunk_start, &mut sums, None);
+                    dist::share_cross(&**c, o, &mut buf.load);
                 }
                 self.capillary_sums = PairSums::total(&sums);
                 self.timers.lap(Stage::Capillary, t)

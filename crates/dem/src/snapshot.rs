@@ -154,7 +154,8 @@ impl Snapshot {
 }
 
 impl Simulation {
-    /// The dynamic state, to continue from later with [`Simulation::restore`].
+    /// The dynamic state, to continue from later with [`Simulation::restore`] (on a
+    /// sample shared over ranks a collective call: the springs are gathered).
     pub fn snapshot(&self) -> Snapshot {
         self.assert_whole();
         Snapshot {
@@ -225,6 +226,7 @@ impl Simulation {
             capillary,
             owner: None,
             pending: false,
+            unbalanced: f64::INFINITY,
         })
     }
 }
