@@ -324,7 +324,7 @@ fn bad_input_is_reported_once_and_every_rank_exits_with_code_2() {
 }
 
 #[test]
-fn a_rank_that_dies_stops_the_job_and_the_finished_states_stay() {
+fn a_rank_that_dies_stops_the_job_and_its_states_resume_in_one_process() {
     let _one = serial();
     let tmp = tempfile::tempdir().unwrap();
     let (cfg, alone) = wet_alone(tmp.path());
@@ -361,4 +361,11 @@ fn a_rank_that_dies_stops_the_job_and_the_finished_states_stay() {
         rows.len()
     );
     assert_eq!(rows[..], alone[..rows.len()], "the finished states");
+    // Its checkpoint is one process's (the springs gathered): resumed without MPI, the
+    // uninterrupted states.
+    ok(
+        sscc(0, tmp.path(), &["run", &cfg, "--resume", "two", "-q"]),
+        "resumed in one process",
+    );
+    assert_eq!(table(&csv), alone, "a 2-rank run resumed in one process");
 }
