@@ -48,18 +48,6 @@ impl Simulation {
         }
     }
 
-    /// [`Simulation::unbalanced_force_ratio`] of a sample shared over `comm` (a
-    /// collective call).
-    pub(crate) fn shared_unbalanced(&self, comm: &dyn dist::Comm, own: &dist::Ownership) -> f64 {
-        let (first, end) = own.own_spheres(comm);
-        let pairs = dist::owned_pairs(Some(comm), &self.pairs.chunk_start);
-        let from = self.buf.load_from;
-        let load = &self.buf.load[pairs.start - from..pairs.end - from];
-        let spheres = resultants(&self.state.force[first..end]);
-        let lengths = dist::gather_lengths(comm, spheres, carrying(load));
-        unbalanced_ratio(self.state.len(), lengths.spheres(), lengths.pairs())
-    }
-
     /// Touching pairs of the last evaluated interactions, by input ids (i < j), sorted
     /// (on a sample shared over ranks a collective call: the loads are gathered).
     pub fn contacts(&self) -> Vec<ContactRecord> {
@@ -84,16 +72,6 @@ impl Simulation {
             .collect();
         out.sort_by_key(|c| (c.i, c.j));
         out
-    }
-
-    /// Every pair's load of the last evaluated interactions: on a rank of a sample
-    /// shared over ranks, which keeps those on its spheres only, gathered from every
-    /// rank (a collective call: [`Simulation::contacts`] too).
-    pub(crate) fn whole_loads(&self) -> std::borrow::Cow<'_, [PairLoad]> {
-        match dist::sample_comm().zip(self.owner.as_ref()) {
-            Some((c, o)) => dist::gather_loads(&*c, o, &self.buf.load).into(),
-            None => self.buf.load[..].into(),
-        }
     }
 
     /// Coordination number 2·(touching pairs)/(spheres).
@@ -124,7 +102,7 @@ impl Simulation {
 
 /// Mean of the `n` spheres' resultant lengths over the mean of the carrying pairs'
 /// force lengths, each added in order.
-fn unbalanced_ratio(
+pub(crate) fn unbalanced_ratio(
     n: usize,
     resultants: impl Iterator<Item = f64>,
     forces: impl Iterator<Item = f64>,
@@ -138,12 +116,12 @@ fn unbalanced_ratio(
 }
 
 /// The lengths of the resultants `force`, in order.
-fn resultants(force: &[DVec3]) -> impl Iterator<Item = f64> + '_ {
+pub(crate) fn resultants(force: &[DVec3]) -> impl Iterator<Item = f64> + '_ {
     force.iter().map(|f| f.length())
 }
 
 /// The lengths of the forces of the pairs `load` that carry one, in order.
-fn carrying(load: &[PairLoad]) -> impl Iterator<Item = f64> + '_ {
+pub(crate) fn carrying(load: &[PairLoad]) -> impl Iterator<Item = f64> + '_ {
     load.iter()
         .map(|l| l.force)
         .filter(|f| *f != DVec3::ZERO)

@@ -1,7 +1,9 @@
 //! The simulation: state, cell, pair list and the step pipeline with its stages; its
-//! accessors and settings are in `simulation/access.rs`.
+//! accessors and settings are in `simulation/access.rs`, what a sample shared over
+//! ranks adds in `simulation/shared.rs`.
 
 mod access;
+mod shared;
 
 use std::time::Instant;
 
@@ -262,64 +264,6 @@ impl Simulation {
     pub fn advance(&mut self, n: u64) {
         for _ in 0..n {
             self.step_shared();
-        }
-    }
-
-    /// Give every rank of a shared sample every sphere's motion and resultant and every
-    /// pair's spring, load, normal and distance from the rank that computed them, after
-    /// [`Simulation::advance`] (a collective call; nothing to do in one process).
-    pub fn complete(&mut self) {
-        if !std::mem::take(&mut self.pending) {
-            return;
-        }
-        let Some(c) = dist::sample_comm() else {
-            return;
-        };
-        let bounds = &self.pairs.chunk_start;
-        let buf = &mut self.buf;
-        if self.capillary.is_some() && buf.normal.len() == self.pairs.len() {
-            dist::share_geometry(&*c, bounds, (&mut buf.normal[..], &mut buf.dist[..]));
-        }
-        if let Some(o) = &mut self.owner {
-            let s = &mut self.state;
-            let motion = vec![&mut s.pos[..], &mut s.vel, &mut s.angvel, &mut s.force];
-            dist::share_motion(&*c, o, motion);
-        }
-        if let Some(o) = &self.owner {
-            self.unbalanced = self.shared_unbalanced(&*c, o);
-        }
-    }
-
-    /// Make a simulation shared over ranks whole on this rank, springs included, so
-    /// that it can go on alone (a collective call: e.g. the samples of a triaxial
-    /// matrix, sheared as independent jobs, one per rank; nothing to do in one process).
-    pub fn detach(&mut self) {
-        self.complete();
-        if self.pairs.springs_window.is_some() {
-            self.pairs = self.whole_pairs();
-        }
-        if self.owner.is_some() {
-            self.buf.load = self.whole_loads().into_owned();
-            self.buf.load_from = 0;
-            self.owner = None;
-        }
-    }
-
-    /// The pair list with every pair's spring: on a rank of a shared sample, which keeps
-    /// its own pairs' only, gathered from every rank (a collective call).
-    pub(crate) fn whole_pairs(&self) -> Pairs {
-        let p = &self.pairs;
-        match (p.springs_window.as_ref(), dist::sample_comm()) {
-            (Some(_), Some(c)) => Pairs {
-                i: p.i.clone(),
-                j: p.j.clone(),
-                shift: p.shift.clone(),
-                shear: dist::gather_springs(&*c, &p.chunk_start, &p.shear),
-                springs_window: None,
-                bridge: p.bridge.clone(),
-                chunk_start: p.chunk_start.clone(),
-            },
-            _ => p.clone(),
         }
     }
 

@@ -1,0 +1,93 @@
+//! What a sample shared over ranks (`dist`) adds to [`Simulation`]: bringing the other
+//! ranks' spheres and pairs up to date where a whole sample is read, and gathering the
+//! per-pair arrays each rank keeps for its own pairs.
+
+use std::borrow::Cow;
+
+use super::*;
+use crate::contact::PairLoad;
+use crate::observe::{carrying, resultants, unbalanced_ratio};
+
+impl Simulation {
+    /// Give every rank of a shared sample every sphere's motion and resultant, every
+    /// pair's normal and distance and the unbalanced-force ratio, after
+    /// [`Simulation::advance`] (a collective call; nothing to do in one process). The
+    /// springs and loads stay with the ranks that keep them: snapshots and contact
+    /// records gather them.
+    pub fn complete(&mut self) {
+        if !std::mem::take(&mut self.pending) {
+            return;
+        }
+        let Some(c) = dist::sample_comm() else {
+            return;
+        };
+        let bounds = &self.pairs.chunk_start;
+        let buf = &mut self.buf;
+        if self.capillary.is_some() && buf.normal.len() == self.pairs.len() {
+            dist::share_geometry(&*c, bounds, (&mut buf.normal[..], &mut buf.dist[..]));
+        }
+        if let Some(o) = &mut self.owner {
+            let s = &mut self.state;
+            let motion = vec![&mut s.pos[..], &mut s.vel, &mut s.angvel, &mut s.force];
+            dist::share_motion(&*c, o, motion);
+        }
+        if let Some(o) = &self.owner {
+            self.unbalanced = self.shared_unbalanced(&*c, o);
+        }
+    }
+
+    /// Make a simulation shared over ranks whole on this rank, springs included, so
+    /// that it can go on alone (a collective call: e.g. the samples of a triaxial
+    /// matrix, sheared as independent jobs, one per rank; nothing to do in one process).
+    pub fn detach(&mut self) {
+        self.complete();
+        if self.pairs.springs_window.is_some() {
+            self.pairs = self.whole_pairs();
+        }
+        if self.owner.is_some() {
+            self.buf.load = self.whole_loads().into_owned();
+            self.buf.load_from = 0;
+            self.owner = None;
+        }
+    }
+
+    /// The pair list with every pair's spring: on a rank of a shared sample, which keeps
+    /// its own pairs' only, gathered from every rank (a collective call).
+    pub(crate) fn whole_pairs(&self) -> Pairs {
+        let p = &self.pairs;
+        match (p.springs_window.as_ref(), dist::sample_comm()) {
+            (Some(_), Some(c)) => Pairs {
+                i: p.i.clone(),
+                j: p.j.clone(),
+                shift: p.shift.clone(),
+                shear: dist::gather_springs(&*c, &p.chunk_start, &p.shear),
+                springs_window: None,
+                bridge: p.bridge.clone(),
+                chunk_start: p.chunk_start.clone(),
+            },
+            _ => p.clone(),
+        }
+    }
+
+    /// Every pair's load of the last evaluated interactions: on a rank of a sample
+    /// shared over ranks, which keeps those on its spheres only, gathered from every
+    /// rank (a collective call: [`Simulation::contacts`] too).
+    pub(crate) fn whole_loads(&self) -> Cow<'_, [PairLoad]> {
+        match dist::sample_comm().zip(self.owner.as_ref()) {
+            Some((c, o)) => dist::gather_loads(&*c, o, &self.buf.load).into(),
+            None => self.buf.load[..].into(),
+        }
+    }
+
+    /// [`Simulation::unbalanced_force_ratio`] of a sample shared over `comm` (a
+    /// collective call).
+    pub(crate) fn shared_unbalanced(&self, comm: &dyn dist::Comm, own: &dist::Ownership) -> f64 {
+        let (first, end) = own.own_spheres(comm);
+        let pairs = dist::owned_pairs(Some(comm), &self.pairs.chunk_start);
+        let from = self.buf.load_from;
+        let load = &self.buf.load[pairs.start - from..pairs.end - from];
+        let spheres = resultants(&self.state.force[first..end]);
+        let lengths = dist::gather_lengths(comm, spheres, carrying(load));
+        unbalanced_ratio(self.state.len(), lengths.spheres(), lengths.pairs())
+    }
+}
