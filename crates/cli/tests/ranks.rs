@@ -159,6 +159,9 @@ fn a_wet_path_gives_the_same_states_on_one_to_four_ranks_and_resumed_on_two() {
         let summary = std::fs::read_to_string(tmp.path().join(&out).join("summary.json"));
         let summary: serde_json::Value = serde_json::from_str(&summary.unwrap()).unwrap();
         assert_eq!(summary["run"]["ranks"], ranks, "{out}/summary.json");
+        // And what rank 0 exchanged (null in one process).
+        let sent = summary["exchange"]["bytes_sent"].as_u64();
+        assert_eq!(sent.is_some_and(|b| b > 0), ranks > 1, "{out}: {sent:?}");
     }
     // Ranks × threads: two ranks of two threads each (unbound: mpirun binds each rank to
     // one core by default).

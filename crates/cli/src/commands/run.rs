@@ -124,6 +124,18 @@ pub fn report(command: &str, outcome: &RunOutcome, cfg: &Config) {
         outcome.states.len(),
         outcome.wall_seconds
     ));
+    let ranks = dem::dist::sample_ranks();
+    if ranks > 1 {
+        // What sharing the sample cost (summary.json → exchange).
+        let t = dem::dist::traffic();
+        console::result(&format!(
+            "{ranks} ranks: rank 0 sent {:.1} MB in {} exchanges, {:.1} s in them ({:.0} % of the run)",
+            t.bytes_sent as f64 / 1e6,
+            t.exchanges,
+            t.seconds,
+            100.0 * t.seconds / outcome.wall_seconds.max(1e-9)
+        ));
+    }
     let checkpoint = format!(
         "checkpoint.cbor the state after the last finished state (`sscc run {out}/config.toml --resume {out}`)"
     );
