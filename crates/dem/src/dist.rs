@@ -213,6 +213,14 @@ static SCRATCH: Mutex<Scratch> = Mutex::new(Scratch {
 /// Bytes a [`Wire`] takes for one [`PairSums`].
 const SUMS_BYTES: usize = 13 * 8;
 
+/// A slice of pair loads as the six f64 of each, in place.
+fn load_f64s(v: &mut [PairLoad]) -> &mut [f64] {
+    const _: () = assert!(size_of::<PairLoad>() == 6 * 8 && align_of::<PairLoad>() == 8);
+    // SAFETY: `PairLoad` is `repr(C)` of two `DVec3`, each `repr(C)` of three f64 (the
+    // assertion above: no padding), and every bit pattern is a valid f64.
+    unsafe { std::slice::from_raw_parts_mut(v.as_mut_ptr().cast::<f64>(), v.len() * 6) }
+}
+
 /// A slice of vectors as the three f64 of each, in place.
 fn vec3_f64s(v: &mut [DVec3]) -> &mut [f64] {
     const _: () = assert!(size_of::<DVec3>() == 3 * 8 && align_of::<DVec3>() == 8);
@@ -275,27 +283,11 @@ pub(crate) fn share_pass(
 /// each rank's own pairs' travel, one all-gather), counted in [`traffic`]: what
 /// contact records read, or a sample going on alone.
 pub(crate) fn gather_loads(comm: &dyn Comm, own: &Ownership, load: &[PairLoad]) -> Vec<PairLoad> {
-    let me = comm.rank();
-    let mine = own.pairs[me].start - own.loads.start..own.pairs[me].end - own.loads.start;
-    let lens: Vec<usize> = own.pairs.iter().map(|r| r.len() * 48).collect();
-    let t0 = Instant::now();
-    let mut out = Wire(Vec::with_capacity(mine.len() * 48));
-    for l in &load[mine] {
-        out.vec3(l.force);
-        out.vec3(l.moment);
-    }
-    let t1 = Instant::now();
-    let (mut all, mut at) = (Vec::new(), Vec::new());
-    comm.all_gather_into(&out.0, Some(&lens), &mut all, &mut at);
-    let t2 = Instant::now();
-    let mut r = Reader(&all);
-    let every = (0..all.len() / 48)
-        .map(|_| PairLoad {
-            force: r.vec3(),
-            moment: r.vec3(),
-        })
-        .collect();
-    count(out.0.len(), (t0, t1, t2, Instant::now()));
+    let mine = &own.pairs[comm.rank()];
+    let mut every = vec![PairLoad::default(); own.pairs.last().map_or(0, |r| r.end)];
+    every[mine.clone()]
+        .copy_from_slice(&load[mine.start - own.loads.start..mine.end - own.loads.start]);
+    share_parts(comm, load_f64s(&mut every), &own.pairs, 6);
     every
 }
 
@@ -428,20 +420,13 @@ pub(crate) fn carry_springs(
 /// [`owned_chunks`] of the chunk bounds `bounds`), in pair order, counted in
 /// [`traffic`]: a snapshot's.
 pub(crate) fn gather_springs(comm: &dyn Comm, bounds: &[u32], shear: &[DVec3]) -> Vec<DVec3> {
-    let parts = pair_parts(bounds, comm.size());
-    let lens: Vec<usize> = parts.iter().map(|r| r.len() * 24).collect();
-    let t0 = Instant::now();
-    let mut out = Wire(Vec::with_capacity(shear.len() * 24));
-    for &v in shear {
-        out.vec3(v);
+    if bounds.is_empty() {
+        return shear.to_vec();
     }
-    let t1 = Instant::now();
-    let (mut all, mut at) = (Vec::new(), Vec::new());
-    comm.all_gather_into(&out.0, Some(&lens), &mut all, &mut at);
-    let t2 = Instant::now();
-    let mut r = Reader(&all);
-    let every = (0..all.len() / 24).map(|_| r.vec3()).collect();
-    count(out.0.len(), (t0, t1, t2, Instant::now()));
+    let parts = pair_parts(bounds, comm.size());
+    let mut every = vec![DVec3::ZERO; parts.last().map_or(0, |r| r.end)];
+    every[parts[comm.rank()].clone()].copy_from_slice(shear);
+    share_parts(comm, vec3_f64s(&mut every), &parts, 3);
     every
 }
 
@@ -652,8 +637,8 @@ impl Ownership {
             .copied()
             .filter(|&p| (p as usize) < loads.start)
             .collect();
+        // Each pair is in one row (its j's): ascending across the rows, not repeated.
         others.sort_unstable();
-        others.dedup();
         let at = |p: u32| -> u32 {
             let p = p as usize;
             if loads.contains(&p) {
@@ -1128,7 +1113,28 @@ mod tests {
     }
 
     #[test]
-    fn vectors_are_shared_as_their_f64_in_order() {
+    fn loads_and_vectors_are_shared_as_their_f64_in_order() {
+        let mut loads = [PairLoad {
+            force: DVec3::new(-0.0, 1e-310, 3.0),
+            moment: DVec3::new(f64::INFINITY, 5.0, -6.0),
+        }; 2];
+        loads[1].moment.z = 7.0;
+        let bits: Vec<u64> = load_f64s(&mut loads).iter().map(|x| x.to_bits()).collect();
+        let want = [
+            -0.0,
+            1e-310,
+            3.0,
+            f64::INFINITY,
+            5.0,
+            -6.0,
+            -0.0,
+            1e-310,
+            3.0,
+            f64::INFINITY,
+            5.0,
+            7.0,
+        ];
+        assert_eq!(bits, want.map(f64::to_bits));
         let mut v = [DVec3::new(1.0, 2.0, 3.0), DVec3::new(4.0, 5.0, 6.0)];
         vec3_f64s(&mut v)[4] = -5.0;
         assert_eq!(v[1], DVec3::new(4.0, -5.0, 6.0));

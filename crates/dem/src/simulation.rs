@@ -290,15 +290,16 @@ impl Simulation {
         // A sample shared over ranks: each advances its own spheres from the loads it
         // keeps, then all exchange.
         let shared = comm.as_ref().zip(self.owner.as_ref());
+        let owned = shared.map(|(c, o)| o.own_spheres(&**c));
         let input = StepInput {
             dt: self.dt,
             damping: self.material.damping,
             adjacency: shared.map_or(self.neighbours.adjacency(), |(_, o)| o.adjacency()),
-            adjacency_first: shared.map_or(0, |(c, o)| o.own_spheres(&**c).0),
+            adjacency_first: owned.map_or(0, |(first, _)| first),
             pair_load: &self.buf.load,
             reference,
             reference_size,
-            owned: shared.map(|(c, o)| o.own_spheres(&**c)),
+            owned,
         };
         let mut max2 = integrator::step(&mut self.state, &mut self.cell, &input);
         if let (Some(c), Some(o)) = (&comm, &mut self.owner) {
@@ -324,8 +325,10 @@ impl Simulation {
     /// every step; in a recount (`recount_fusion`) the normals and distances of the
     /// crossing pairs, each rank's part of every fusion number, then the capillary sums
     /// and the loads (each rank applies its own pairs' bridge forces); in a step that
-    /// forms bridges the normals and distances of those near them; the springs and every
-    /// sphere before a neighbour rebuild; the rest at [`Simulation::complete`]. The
+    /// forms bridges the normals and distances of those near them; every sphere before a
+    /// neighbour rebuild (each rank carries its own pairs' springs over, with those of
+    /// pairs that change rank, `dist::carry_springs`); the rest at
+    /// [`Simulation::complete`]. The
     /// capillary caches never travel: each rank keeps those of its own pairs and fills
     /// any other it reads.
     fn interactions(&mut self, dt: f64, recount_fusion: bool) -> Instant {
@@ -423,16 +426,14 @@ impl Simulation {
             Some(c) => dist::owned_chunks(list.3, c.rank(), c.size()),
             None => 0..list.3.len().saturating_sub(1),
         };
+        // The pairs this rank evaluates: their springs and loads are kept here.
+        let window = dist::owned_pairs(comm.as_deref(), list.3);
         let springs = (self.pairs.springs_window.clone()).unwrap_or(0..self.pairs.len());
-        let evaluated = list.3.get(owned.start).zip(list.3.get(owned.end));
         assert!(
-            evaluated
-                .is_none_or(|(&a, &b)| springs.start <= a as usize && b as usize <= springs.end),
+            springs.start <= window.start && window.end <= springs.end,
             "the springs of a sample shared over ranks, run alone: `detach` it first"
         );
         let shear = (&mut self.pairs.shear[..], &springs);
-        let window = (list.3.get(owned.start).zip(list.3.get(owned.end)))
-            .map_or(0..0, |(&a, &b)| a as usize..b as usize);
         let t = match &mut self.capillary {
             None => {
                 let dry = (1..list.3.len()).map(|_| Dry).collect();
