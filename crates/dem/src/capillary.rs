@@ -36,7 +36,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::contact::{Geometry, PairBuffers, PairLoad, PairStage, gap_touches, touching};
+use crate::contact::{Geometry, PairBuffers, PairLoad, PairStage, Slots, gap_touches, touching};
 use crate::neighbours::{Adjacency, Pairs};
 use crate::par::{split_at_bounds, split_window};
 use crate::stress::{PairSums, SymmetricSums};
@@ -399,7 +399,8 @@ impl Capillary {
     /// The capillary stage of each chunk of the pair list (`bounds`), to run inside the
     /// contact pass ([`crate::contact::forces`]) on the chunks of the window of
     /// [`Capillary::begin`] (the others get no caches): it forms, keeps or breaks the bridges
-    /// of the pairs it is given, keeps their geometry in `normal`, `dist`, and, unless
+    /// of the pairs it is given, keeps their geometry in `normal`, `dist` (those of the
+    /// window, in order), and, unless
     /// `exact` (see [`Capillary::begin`]), adds each bridge's F' (attractive, along −n on
     /// j) to its pair's force and its term to the capillary stress sums. Each bridge
     /// applies its last m (a new bridge m = 0, that of every unbridged pair).
@@ -422,8 +423,8 @@ impl Capillary {
             .into_iter()
             .zip(split_window(&mut self.cache, bounds, &self.window))
             .zip(split_window(&mut self.tables, bounds, &self.window))
-            .zip(split_at_bounds(normal, bounds))
-            .zip(split_at_bounds(dist, bounds));
+            .zip(split_window(normal, bounds, &self.window))
+            .zip(split_window(dist, bounds, &self.window));
         parts
             .zip(bounds.windows(2))
             .map(
@@ -457,13 +458,15 @@ impl Capillary {
     /// high until the next recount). Returns each chunk's sums of the capillary stress
     /// (1/V) Σ F'·|l| n⊗n (positive for attraction); with `exact`, those of the chunks
     /// of the window only (the forces of the others' bridges are not applied: a sample
-    /// shared over ranks exchanges them, the others' sums are zero here).
+    /// shared over ranks exchanges them, the others' sums are zero here). The normals and
+    /// distances are read from `buf` where `slots` places them; a count shared over
+    /// ranks (`shared`) counts the ends on this rank's spheres only.
     pub(crate) fn finish(
         &mut self,
         exact: bool,
         parts: Vec<ChunkBridges>,
         (radius, pairs): (&[f64], &Pairs),
-        buf: &mut PairBuffers,
+        (buf, slots): (&mut PairBuffers, Slots),
         (adjacency, shared): (&Adjacency, Option<SharedCount>),
     ) -> Vec<PairSums> {
         // An unbridged pair's force factor is 1, whatever its history, so the step of a
@@ -479,18 +482,23 @@ impl Capillary {
                 .flat_map(|p| p.formed.iter().copied())
                 .collect();
             if !formed.is_empty() {
-                self.count_fusion_near(&formed, (radius, pairs), buf, adjacency);
+                let geometry = (&buf.normal[..], &buf.dist[..], slots);
+                self.count_fusion_near(&formed, (radius, pairs), geometry, (adjacency, shared));
             }
             return parts.into_iter().map(|p| p.sums).collect();
         }
-        self.count_fusion((radius, pairs), buf, shared);
+        let geometry = (&buf.normal[..], &buf.dist[..], slots);
+        self.count_fusion((radius, pairs), geometry, shared);
         let spec = self.settings.table.spec();
         let (factor, bridge) = (&self.factor, &pairs.bridge);
-        let (normal, dist) = (&buf.normal, &buf.dist);
         let bounds = &pairs.chunk_start;
         let window = &self.window;
         let kept = split_window(&mut self.cache, bounds, window);
-        let load = PairBuffers::loads_of(&mut buf.load, buf.load_from, window);
+        let from = buf.load_from;
+        let normal = PairBuffers::window_of(&mut buf.normal, from, window);
+        let dist = PairBuffers::window_of(&mut buf.dist, from, window);
+        let (normal, dist) = (&*normal, &*dist);
+        let load = PairBuffers::window_of(&mut buf.load, from, window);
         (split_window(load, bounds, window), kept)
             .into_par_iter()
             .enumerate()
@@ -501,11 +509,11 @@ impl Capillary {
                     return acc.to_pair_sums();
                 }
                 for ((k, f), pc) in force.iter_mut().enumerate().zip(cache.iter()) {
-                    let p = base + k;
+                    let (p, e) = (base + k, base + k - window.start);
                     if bridge[p] {
-                        let (_, w) = locate(pc, dist[p] - pc.rsum, spec);
+                        let (_, w) = locate(pc, dist[e] - pc.rsum, spec);
                         let fp = lerp(pc.force, w) * pc.scale;
-                        apply(f, fp * factor[p], normal[p], dist[p], &mut acc);
+                        apply(f, fp * factor[p], normal[e], dist[e], &mut acc);
                     }
                 }
                 debug_assert_eq!(cache.len(), force.len());
@@ -518,28 +526,35 @@ impl Capillary {
     /// own and those of every bridge with an end on one of their spheres (m counts
     /// overlaps on a bridge's two spheres only, §3). Each is counted from the current
     /// geometry exactly as [`Capillary::count_fusion`] counts it; the other bridges
-    /// keep their m until the next full recount.
+    /// keep their m until the next full recount. Shared over ranks, each counts the
+    /// ends on its spheres and the counts are added (integers: the same numbers).
     fn count_fusion_near(
         &mut self,
         formed: &[u32],
         (radius, pairs): (&[f64], &Pairs),
-        buf: &PairBuffers,
-        adjacency: &Adjacency,
+        (normal, dist, slots): (&[DVec3], &[f64], Slots),
+        (adjacency, shared): (&Adjacency, Option<SharedCount>),
     ) {
         let ends_on = |s: u32| bridges_on(s, pairs, adjacency);
         let near = bridges_on_spheres_of(formed, pairs, adjacency);
+        let here = |s: u32| {
+            shared
+                .as_ref()
+                .is_none_or(|c| c.spheres.contains(&(s as usize)))
+        };
         // Direction from the sphere and filling angle of pair p's end on side i or j.
         let end = |p: u32, on_i: bool| {
-            let (_, delta_i, delta_j) =
-                self.evaluate(p as usize, buf.dist[p as usize], radius, pairs);
-            let n = buf.normal[p as usize];
+            let e = slots.at(p as usize);
+            let (_, delta_i, delta_j) = self.evaluate(p as usize, dist[e], radius, pairs);
+            let n = normal[e];
             if on_i { (n, delta_i) } else { (-n, delta_j) }
         };
-        let counts: Vec<u32> = near
+        let mut counts: Vec<u32> = near
             .iter()
             .map(|&p| {
                 [(pairs.i[p as usize], true), (pairs.j[p as usize], false)]
                     .into_iter()
+                    .filter(|&(s, _)| here(s))
                     .map(|(s, on_i)| {
                         let me = end(p, on_i);
                         ends_on(s)
@@ -549,26 +564,27 @@ impl Capillary {
                     .sum()
             })
             .collect();
+        if let Some(c) = &shared {
+            (c.sum)(&mut counts);
+        }
         for (&p, m) in near.iter().zip(counts) {
             self.fusion[p as usize] = m;
             self.factor[p as usize] = self.settings.rule.factor(m);
         }
     }
 
-    /// The bridges whose normal, distance and cache [`Capillary::finish`] reads when it
-    /// counts the fusion numbers near the bridges `formed` (not in a recount step): those
-    /// with an end on a sphere of a bridge with an end on a sphere of a formed one
-    /// (sorted).
-    pub(crate) fn read_near(formed: &[u32], pairs: &Pairs, adjacency: &Adjacency) -> Vec<u32> {
-        let near = bridges_on_spheres_of(formed, pairs, adjacency);
-        bridges_on_spheres_of(&near, pairs, adjacency)
+    /// The spheres of the bridges whose fusion numbers [`Capillary::finish`] counts when
+    /// bridges `formed` (not in a recount step): those with an end on a sphere of a
+    /// formed one (sorted). Their bridges' normals and distances are read.
+    pub(crate) fn near_spheres(formed: &[u32], pairs: &Pairs, adjacency: &Adjacency) -> Vec<u32> {
+        ends_of(&bridges_on_spheres_of(formed, pairs, adjacency), pairs)
     }
 
     /// Recount the fusion number of every bridge.
     fn count_fusion(
         &mut self,
         (radius, pairs): (&[f64], &Pairs),
-        buf: &PairBuffers,
+        (normal, dist, slots): (&[DVec3], &[f64], Slots),
         shared: Option<SharedCount>,
     ) {
         let n_spheres = radius.len();
@@ -595,12 +611,12 @@ impl Capillary {
         let mut geoms = std::mem::take(&mut self.geoms);
         geoms.clear();
         let geom = |p: u32| {
-            let p = p as usize;
-            let (_, delta_i, delta_j) = self.evaluate(p, buf.dist[p], radius, pairs);
+            let (p, e) = (p as usize, slots.at(p as usize));
+            let (_, delta_i, delta_j) = self.evaluate(p, dist[e], radius, pairs);
             BridgeGeom {
                 i: pairs.i[p],
                 j: pairs.j[p],
-                normal: buf.normal[p],
+                normal: normal[e],
                 delta_i,
                 delta_j,
             }
@@ -658,14 +674,20 @@ fn bridges_on<'a>(
         .filter(|&(p, _)| pairs.bridge[p as usize])
 }
 
-/// The bridged pairs with an end on a sphere of one of the pairs `of` (sorted, once each).
-fn bridges_on_spheres_of(of: &[u32], pairs: &Pairs, adjacency: &Adjacency) -> Vec<u32> {
+/// The spheres of the pairs `of` (sorted, once each).
+fn ends_of(of: &[u32], pairs: &Pairs) -> Vec<u32> {
     let mut spheres: Vec<u32> = of
         .iter()
         .flat_map(|&p| [pairs.i[p as usize], pairs.j[p as usize]])
         .collect();
     spheres.sort_unstable();
     spheres.dedup();
+    spheres
+}
+
+/// The bridged pairs with an end on a sphere of one of the pairs `of` (sorted, once each).
+fn bridges_on_spheres_of(of: &[u32], pairs: &Pairs, adjacency: &Adjacency) -> Vec<u32> {
+    let spheres = ends_of(of, pairs);
     let mut near: Vec<u32> = spheres
         .iter()
         .flat_map(|&s| bridges_on(s, pairs, adjacency).map(|(p, _)| p))

@@ -49,7 +49,9 @@ impl ContactLaw {
     }
 }
 
-/// Per-pair results of the contact stage (structure of arrays).
+/// Per-pair results of the contact stage (structure of arrays), of every pair or, on a
+/// rank of a sample shared over ranks, of the pairs it evaluates or on its spheres, in
+/// `dist::Ownership`'s order (`Slots`).
 #[derive(Debug, Clone, Default)]
 pub struct PairBuffers {
     /// Unit branch vector from centre i to centre j of each bridged pair (fusion
@@ -57,11 +59,9 @@ pub struct PairBuffers {
     pub normal: Vec<DVec3>,
     /// Centre distance |l| (m) of each bridged pair; kept like `normal`.
     pub dist: Vec<f64>,
-    /// Force and moment of each pair, side by side for the gather: of every pair, or
-    /// on a rank of a sample shared over ranks of the pairs on its spheres only, in
-    /// `dist::Ownership`'s order (its own pairs from `load_from` on, then the others).
+    /// Force and moment of each pair, side by side for the gather.
     pub load: Vec<PairLoad>,
-    /// The pair whose load is `load[0]`, the next ones following it (0 in one process).
+    /// The pair whose entries are first, the next ones following it (0 in one process).
     pub(crate) load_from: usize,
 }
 
@@ -77,27 +77,61 @@ pub struct PairLoad {
 }
 
 impl PairBuffers {
-    /// Resize to `n` pairs, with normals and distances when `geometry` is kept (their
-    /// memory is released otherwise), and `loads` loads from pair `load_from` on.
-    pub(crate) fn resize(&mut self, n: usize, geometry: bool, (loads, load_from): (usize, usize)) {
-        let m = if geometry { n } else { 0 };
+    /// Resize to `n` pairs, of which `(kept, from)`: `kept` entries from pair `from` on
+    /// ([`Slots`]), with normals and distances when `geometry` is kept (their memory is
+    /// released otherwise).
+    pub(crate) fn resize(&mut self, geometry: bool, (kept, from): (usize, usize)) {
+        let m = if geometry { kept } else { 0 };
         self.normal.resize(m, DVec3::ZERO);
         self.dist.resize(m, 0.0);
         if !geometry {
             self.normal.shrink_to_fit();
             self.dist.shrink_to_fit();
         }
-        self.load.resize(loads, PairLoad::default());
-        self.load_from = load_from;
+        self.load.resize(kept, PairLoad::default());
+        self.load_from = from;
     }
 
-    /// The loads `load` (from pair `load_from` on) of the pairs `window`.
-    pub(crate) fn loads_of<'a>(
-        load: &'a mut [PairLoad],
-        load_from: usize,
+    /// The entries of `v` (from pair `from` on) of the pairs `window`.
+    pub(crate) fn window_of<'a, T>(
+        v: &'a mut [T],
+        from: usize,
         window: &Range<usize>,
-    ) -> &'a mut [PairLoad] {
-        &mut load[window.start - load_from..window.end - load_from]
+    ) -> &'a mut [T] {
+        &mut v[window.start - from..window.end - from]
+    }
+}
+
+/// Where each pair's entry is in the per-pair arrays a process keeps
+/// ([`PairBuffers`]): the pairs `from..from + run` in order, then `others` (ascending).
+/// In one process every pair, in order.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Slots<'a> {
+    pub(crate) from: usize,
+    pub(crate) run: usize,
+    pub(crate) others: &'a [u32],
+}
+
+impl Slots<'_> {
+    /// Every pair of a list of `n`, in order.
+    pub(crate) fn whole(n: usize) -> Slots<'static> {
+        Slots {
+            from: 0,
+            run: n,
+            others: &[],
+        }
+    }
+
+    /// The entry of pair `p`, which must be kept here.
+    #[inline]
+    pub(crate) fn at(&self, p: usize) -> usize {
+        match p.checked_sub(self.from) {
+            Some(k) if k < self.run => k,
+            _ => {
+                let k = self.others.binary_search(&(p as u32));
+                self.run + k.expect("the entry of a pair kept here")
+            }
+        }
     }
 }
 

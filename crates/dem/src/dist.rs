@@ -2,24 +2,26 @@
 //! chunks, the integration by spheres, the rest of the step replicated
 //! (docs/distributed.md, "How it works").
 //!
-//! Every rank holds the whole sample but the other ranks' springs and capillary caches.
-//! Each runs the contact pass on its own contiguous
-//! range of pair chunks ([`owned_chunks`]) and advances its own spheres
-//! (`Ownership`). The ranks exchange what the later stages read: every step the
-//! per-chunk sums and the bridges formed and broken (`share_pass`), the loads of the
-//! pairs on another rank's spheres (`share_cross`) and the halo, the advanced spheres
-//! that another rank's pairs read (`share_halo`); every advanced sphere (`share_motion`),
-//! the bridges' normals and distances only in the steps that read them
-//! (`share_geometry`, `share_listed`, `share_cross_geometry`); the springs and the
-//! capillary caches never: each rank keeps those of its own pairs, the springs carried
-//! to its new pairs at each neighbour build (`carry_springs`: those of pairs that
-//! change rank travel), the caches filled where another's are read. Each rank then
-//! holds exactly the arrays one process would have computed wherever they are read,
-//! and all of them but the other ranks' springs and capillary caches after
-//! `Simulation::complete` (which ends `Simulation::run`; a snapshot gathers the
-//! springs, `gather_springs`). The per-chunk sums are added
-//! in chunk order as in one process: the numbers are those of the one-process run, bit
-//! for bit, whatever the rank count.
+//! Every rank holds every sphere and the pair list; the per-pair arrays it keeps are
+//! those of the pairs it evaluates and of the pairs on its spheres. Each runs the
+//! contact pass on its own contiguous range of pair chunks ([`owned_chunks`]) and
+//! advances its own spheres (`Ownership`, which also places the per-pair entries a rank
+//! keeps: loads, normals and distances). The ranks exchange what the later stages
+//! read: every step the per-chunk sums and the bridges formed and broken
+//! (`share_pass`), the loads of the pairs on another rank's spheres (`share_cross`)
+//! and the halo, the advanced spheres that another rank's pairs read (`share_halo`);
+//! every advanced sphere before a neighbour build and at `Simulation::complete`
+//! (`share_motion`); the normals and distances of the pairs on another rank's spheres
+//! only in the steps whose fusion count reads them (`share_cross_geometry`); the
+//! springs and the capillary caches never: each rank keeps those of its own pairs, the
+//! springs carried to its new pairs at each neighbour build (`carry_springs`: those of
+//! pairs that change rank travel), the caches filled where another's are read. Each
+//! rank then holds exactly the arrays one process would have computed wherever they
+//! are read; what a whole sample is read for gathers the rest (snapshots the springs,
+//! `gather_springs`; contact and bridge records the loads and the geometry,
+//! `gather_loads`, `gather_geometry`). The per-chunk sums are added in chunk order as
+//! in one process: the numbers are those of the one-process run, bit for bit, whatever
+//! the rank count.
 //!
 //! The engine knows nothing of MPI: the command line installs a [`Comm`] (rsmpi's
 //! world communicator, with the `mpi` feature of `sscc-cli`) with [`share_samples`].
@@ -32,7 +34,7 @@ use std::time::Instant;
 use glam::DVec3;
 
 use crate::capillary::ChunkBridges;
-use crate::contact::PairLoad;
+use crate::contact::{PairLoad, Slots};
 use crate::neighbours::{Adjacency, Fresh, OldSprings};
 use crate::stress::PairSums;
 use crate::wire::{Reader, Wire};
@@ -283,11 +285,34 @@ pub(crate) fn share_pass(
 /// each rank's own pairs' travel, one all-gather), counted in [`traffic`]: what
 /// contact records read, or a sample going on alone.
 pub(crate) fn gather_loads(comm: &dyn Comm, own: &Ownership, load: &[PairLoad]) -> Vec<PairLoad> {
+    gather_own(comm, own, load, load_f64s, 6)
+}
+
+/// Every pair's normal and distance, in order, from those this rank keeps (as
+/// [`gather_loads`]): what bridge records read, or a sample going on alone.
+pub(crate) fn gather_geometry(
+    comm: &dyn Comm,
+    own: &Ownership,
+    (normal, dist): (&[DVec3], &[f64]),
+) -> (Vec<DVec3>, Vec<f64>) {
+    let normal = gather_own(comm, own, normal, vec3_f64s, 3);
+    (normal, gather_own(comm, own, dist, |v| v, 1))
+}
+
+/// Every pair's entry of a per-pair array `kept` in [`Ownership`]'s layout, `width`
+/// f64 each (`f64s`), in pair order: each rank's own pairs' travel, one all-gather.
+fn gather_own<T: Copy + Default>(
+    comm: &dyn Comm,
+    own: &Ownership,
+    kept: &[T],
+    f64s: fn(&mut [T]) -> &mut [f64],
+    width: usize,
+) -> Vec<T> {
     let mine = &own.pairs[comm.rank()];
-    let mut every = vec![PairLoad::default(); own.pairs.last().map_or(0, |r| r.end)];
-    every[mine.clone()]
-        .copy_from_slice(&load[mine.start - own.loads.start..mine.end - own.loads.start]);
-    share_parts(comm, load_f64s(&mut every), &own.pairs, 6);
+    let mut every = vec![T::default(); own.pairs.last().map_or(0, |r| r.end)];
+    let from = own.loads.start;
+    every[mine.clone()].copy_from_slice(&kept[mine.start - from..mine.end - from]);
+    share_parts(comm, f64s(&mut every), &own.pairs, width);
     every
 }
 
@@ -337,18 +362,6 @@ pub(crate) fn share_sums(
         debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
     }
     count(out.0.len(), (t0, t1, t2, Instant::now()));
-}
-
-/// Give every rank the bridges' normals and distances of every rank's
-/// [`owned_chunks`] of the last contact pass (kept current on the evaluating rank only):
-/// for `Simulation::complete` (bridge records).
-pub(crate) fn share_geometry(comm: &dyn Comm, bounds: &[u32], (n, d): (&mut [DVec3], &mut [f64])) {
-    if bounds.is_empty() {
-        return;
-    }
-    let pairs = pair_parts(bounds, comm.size());
-    share_parts(comm, vec3_f64s(n), &pairs, 3);
-    share_parts(comm, d, &pairs, 1);
 }
 
 /// The springs of this rank's pairs of a new list with chunk bounds `bounds`, and those
@@ -428,51 +441,6 @@ pub(crate) fn gather_springs(comm: &dyn Comm, bounds: &[u32], shear: &[DVec3]) -
     every[parts[comm.rank()].clone()].copy_from_slice(shear);
     share_parts(comm, vec3_f64s(&mut every), &parts, 3);
     every
-}
-
-/// Give every rank the normals and distances of the pairs `listed` (sorted) from the
-/// rank whose [`owned_chunks`] of the last contact pass hold them: the bridges a fusion
-/// count near new bridges reads (`Capillary::read_near`), known alike on every rank.
-pub(crate) fn share_listed(
-    comm: &dyn Comm,
-    bounds: &[u32],
-    listed: &[u32],
-    (normal, dist): (&mut [DVec3], &mut [f64]),
-) {
-    if bounds.is_empty() {
-        return;
-    }
-    let (me, size) = (comm.rank(), comm.size());
-    let of = |r: &Range<usize>| {
-        let from = listed.partition_point(|&p| (p as usize) < r.start);
-        let to = listed.partition_point(|&p| (p as usize) < r.end);
-        &listed[from..to]
-    };
-    let pairs = pair_parts(bounds, size);
-    let lens: Vec<usize> = pairs.iter().map(|r| of(r).len() * 32).collect();
-    let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
-    let Scratch { out, all, at, .. } = &mut *scratch;
-    let t0 = Instant::now();
-    out.0.clear();
-    for &p in of(&pairs[me]) {
-        out.vec3(normal[p as usize]);
-        out.f64(dist[p as usize]);
-    }
-    let t1 = Instant::now();
-    comm.all_gather_into(&out.0, Some(&lens), all, at);
-    let t2 = Instant::now();
-    for (rank, range) in at.iter().enumerate() {
-        if rank == me {
-            continue;
-        }
-        let mut r = Reader(&all[range.clone()]);
-        for &p in of(&pairs[rank]) {
-            normal[p as usize] = r.vec3();
-            dist[p as usize] = r.f64();
-        }
-        debug_assert!(r.0.is_empty(), "rank {rank} sent more than was read");
-    }
-    count(out.0.len(), (t0, t1, t2, Instant::now()));
 }
 
 /// Give every rank every rank's pairs of a shared neighbour search (`mine`, this
@@ -639,15 +607,12 @@ impl Ownership {
             .collect();
         // Each pair is in one row (its j's): ascending across the rows, not repeated.
         others.sort_unstable();
-        let at = |p: u32| -> u32 {
-            let p = p as usize;
-            if loads.contains(&p) {
-                (p - loads.start) as u32
-            } else {
-                let k = others.binary_search(&(p as u32)).expect("a load kept here");
-                (loads.len() + k) as u32
-            }
+        let slots = Slots {
+            from: loads.start,
+            run: loads.len(),
+            others: &others,
         };
+        let at = |p: u32| slots.at(p as usize) as u32;
         let send_at = send
             .iter()
             .map(|l| l.iter().map(|&p| at(p)).collect())
@@ -683,10 +648,20 @@ impl Ownership {
         }
     }
 
-    /// How many loads this rank keeps and the pair of the first ([`PairBuffers`]'s
+    /// How many per-pair entries (loads, normals, distances) this rank keeps and the
+    /// pair of the first ([`PairBuffers`]'s
     /// layout, `crate::contact`).
     pub(crate) fn load_layout(&self) -> (usize, usize) {
         (self.loads.len() + self.others.len(), self.loads.start)
+    }
+
+    /// Where the entries of the pairs this rank keeps are ([`PairBuffers`]'s layout).
+    pub(crate) fn slots(&self) -> Slots<'_> {
+        Slots {
+            from: self.loads.start,
+            run: self.loads.len(),
+            others: &self.others,
+        }
     }
 
     /// The adjacency of this rank's spheres (from its first) into its loads.
@@ -726,10 +701,13 @@ pub(crate) fn share_cross(comm: &dyn Comm, own: &Ownership, load: &mut [PairLoad
 }
 
 /// Give this rank the normals and distances of the other ranks' pairs that touch its
-/// spheres ([`Ownership`]): the bridges a fusion recount on its spheres reads.
+/// spheres ([`Ownership`]) for which `wanted` holds (the same on every rank): the
+/// bridges a fusion count on its spheres reads (every one in a recount, those near new
+/// bridges in a formation step), one send-receive round per other rank.
 pub(crate) fn share_cross_geometry(
     comm: &dyn Comm,
     own: &Ownership,
+    wanted: Option<&dyn Fn(u32) -> bool>,
     geometry: (&mut [DVec3], &mut [f64]),
 ) {
     type Geometry<'a> = (&'a mut [DVec3], &'a mut [f64]);
@@ -740,7 +718,22 @@ pub(crate) fn share_cross_geometry(
     let get = |(normal, dist): &mut Geometry, p: usize, v: &[f64]| {
         (normal[p], dist[p]) = (DVec3::new(v[0], v[1], v[2]), v[3]);
     };
-    cross_values(comm, (&own.send, &own.recv), 4, (geometry, put, get));
+    let data = (geometry, put, get);
+    let Some(wanted) = wanted else {
+        cross_values(comm, (&own.send_at, &own.recv_at), 4, data);
+        return;
+    };
+    let pick = |pairs: &[Vec<u32>], at: &[Vec<u32>]| -> Vec<Vec<u32>> {
+        let each = pairs.iter().zip(at);
+        each.map(|(pairs, at)| {
+            let both = pairs.iter().zip(at);
+            both.filter(|&(&p, _)| wanted(p)).map(|(_, &a)| a).collect()
+        })
+        .collect()
+    };
+    let send = pick(&own.send, &own.send_at);
+    let recv = pick(&own.recv, &own.recv_at);
+    cross_values(comm, (&send, &recv), 4, data);
 }
 
 /// One send-receive round per other rank: the `width` values `put` writes from `data`
@@ -1058,6 +1051,14 @@ mod tests {
                     Some(x) => o.others[x] as usize,
                 };
                 assert!(o.loads.start <= pairs[r].start && o.loads.end == pairs[r].end);
+                // Every pair it evaluates or on its spheres has an entry here (`slots`).
+                for p in 0..i.len() {
+                    let mine = |s: u32| spheres[r].contains(&(s as usize));
+                    if mine(i[p]) || mine(j[p]) || pairs[r].contains(&p) {
+                        let back = pair_at(o.slots().at(p) as u32);
+                        assert_eq!(back, p, "size {size}: entry of pair {p} on rank {r}");
+                    }
+                }
                 for (q, list) in o.recv.iter().enumerate() {
                     let back: Vec<usize> = o.recv_at[q].iter().map(|&k| pair_at(k)).collect();
                     let want: Vec<usize> = list.iter().map(|&p| p as usize).collect();

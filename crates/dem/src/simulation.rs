@@ -13,7 +13,7 @@ use thiserror::Error;
 
 use crate::capillary::{BridgeRecord, Capillary, CapillarySettings, ChunkStage, SharedCount};
 use crate::cell::Cell;
-use crate::contact::{self, ContactLaw, Dry, Geometry, PairBuffers};
+use crate::contact::{self, ContactLaw, Dry, Geometry, PairBuffers, Slots};
 use crate::dist;
 use crate::integrator::{self, StepInput};
 use crate::material::Material;
@@ -325,7 +325,8 @@ impl Simulation {
     /// every step; in a recount (`recount_fusion`) the normals and distances of the
     /// crossing pairs, each rank's part of every fusion number, then the capillary sums
     /// and the loads (each rank applies its own pairs' bridge forces); in a step that
-    /// forms bridges the normals and distances of those near them; every sphere before a
+    /// forms bridges the normals and distances of the crossing bridges near them and
+    /// each rank's part of their fusion numbers; every sphere before a
     /// neighbour rebuild (each rank carries its own pairs' springs over, with those of
     /// pairs that change rank, `dist::carry_springs`); the rest at
     /// [`Simulation::complete`]. The
@@ -409,8 +410,7 @@ impl Simulation {
         }
         // A rank of a shared sample keeps the loads of the pairs on its spheres only.
         let layout = (self.owner.as_ref()).map_or((self.pairs.len(), 0), |o| o.load_layout());
-        self.buf
-            .resize(self.pairs.len(), self.capillary.is_some(), layout);
+        self.buf.resize(self.capillary.is_some(), layout);
         let owner = self.owner.as_ref();
         let t = self.timers.lap(Stage::Neighbours, t);
         let list = (
@@ -437,7 +437,7 @@ impl Simulation {
         let t = match &mut self.capillary {
             None => {
                 let dry = (1..list.3.len()).map(|_| Dry).collect();
-                let load = PairBuffers::loads_of(&mut buf.load, buf.load_from, &window);
+                let load = PairBuffers::window_of(&mut buf.load, buf.load_from, &window);
                 let load = (load, &window);
                 let (mut sums, _) =
                     contact::forces(law, state, cell, dt, list, shear, load, dry, owned);
@@ -454,14 +454,15 @@ impl Simulation {
                 // forces applied inside the contact pass, pair by pair; the contact
                 // timer holds both.
                 let exact = cap.begin(list.0.len(), recount_fusion, window.clone());
+                let from = buf.load_from;
                 let stages = cap.chunk_stages(
                     &state.radius,
                     geometry,
                     exact,
                     &mut self.pairs.bridge,
                     list.3,
-                    &mut buf.normal,
-                    &mut buf.dist,
+                    PairBuffers::window_of(&mut buf.normal, from, &window),
+                    PairBuffers::window_of(&mut buf.dist, from, &window),
                 );
                 let (mut sums, stages) = contact::forces(
                     law,
@@ -471,7 +472,7 @@ impl Simulation {
                     list,
                     shear,
                     (
-                        PairBuffers::loads_of(&mut buf.load, buf.load_from, &window),
+                        PairBuffers::window_of(&mut buf.load, from, &window),
                         &window,
                     ),
                     stages,
@@ -487,21 +488,26 @@ impl Simulation {
                     // loads travel then.
                     let load = (!exact).then_some(&mut buf.load[..]);
                     dist::share_pass(&**c, (list.3, o), &mut sums, load, Some(wet));
-                    // A recount reads the normals and distances of a rank's own and
-                    // crossing pairs, a formation those near the new bridges.
+                    // A recount reads the normals and distances of the bridges on a
+                    // rank's spheres, a formation those near the new bridges: the
+                    // crossing pairs' travel.
+                    let g = (&mut buf.normal[..], &mut buf.dist[..]);
                     if exact {
-                        let g = (&mut buf.normal[..], &mut buf.dist[..]);
-                        dist::share_cross_geometry(&**c, o, g);
+                        dist::share_cross_geometry(&**c, o, None, g);
                     } else if parts.iter().any(|p| !p.formed().is_empty()) {
-                        // Only the bridges near the new ones are counted.
                         let formed: Vec<u32> = parts
                             .iter()
                             .flat_map(|p| p.formed().iter().copied())
                             .collect();
                         let adjacency = self.neighbours.adjacency();
-                        let read = Capillary::read_near(&formed, &self.pairs, adjacency);
-                        let g = (&mut buf.normal[..], &mut buf.dist[..]);
-                        dist::share_listed(&**c, list.3, &read, g);
+                        let near = Capillary::near_spheres(&formed, &self.pairs, adjacency);
+                        let pairs = &self.pairs;
+                        let wanted = |p: u32| {
+                            let (i, j) = (pairs.i[p as usize], pairs.j[p as usize]);
+                            let is_near = |s: u32| near.binary_search(&s).is_ok();
+                            pairs.bridge[p as usize] && (is_near(i) || is_near(j))
+                        };
+                        dist::share_cross_geometry(&**c, o, Some(&wanted), g);
                     }
                 }
                 self.contact_sums = PairSums::total(&sums);
@@ -521,7 +527,9 @@ impl Simulation {
                 });
                 let shape = (adjacency, shared);
                 let list = (&state.radius[..], &self.pairs);
-                let mut sums = cap.finish(exact, parts, list, buf, shape);
+                let slots =
+                    (self.owner.as_ref()).map_or(Slots::whole(self.pairs.len()), |o| o.slots());
+                let mut sums = cap.finish(exact, parts, list, (buf, slots), shape);
                 if let Some((c, o)) = comm.as_ref().zip(self.owner.as_ref()).filter(|_| exact) {
                     // Each rank applied the forces of its own pairs' bridges.
                     dist::share_sums(&**c, &self.pairs.chunk_start, &mut sums, None);

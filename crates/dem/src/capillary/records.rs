@@ -4,7 +4,6 @@ use glam::DVec3;
 use serde::Serialize;
 
 use super::Capillary;
-use crate::contact::PairBuffers;
 use crate::neighbours::Pairs;
 use crate::state::State;
 
@@ -42,12 +41,13 @@ impl Capillary {
         pairs.bridge[..n].iter().filter(|&&b| b).count()
     }
 
-    /// Records of the current bridges (volumes looked up from the table).
+    /// Records of the current bridges (volumes looked up from the table), from every
+    /// pair's `normal` and `dist`.
     pub(crate) fn records(
         &self,
         state: &State,
         pairs: &Pairs,
-        buf: &PairBuffers,
+        (normal, dist): (&[DVec3], &[f64]),
     ) -> Vec<BridgeRecord> {
         let s = &self.settings;
         (0..pairs.len().min(self.fusion.len()))
@@ -55,7 +55,7 @@ impl Capillary {
             .map(|p| {
                 let (i, j) = (pairs.i[p], pairs.j[p]);
                 let (ri, rj) = (state.radius[i as usize], state.radius[j as usize]);
-                let d = buf.dist[p];
+                let d = dist[p];
                 let sc = s.scale(ri, rj);
                 let volume = s
                     .table
@@ -66,7 +66,7 @@ impl Capillary {
                 BridgeRecord {
                     i,
                     j,
-                    normal: buf.normal[p],
+                    normal: normal[p],
                     branch_length: d,
                     gap: d - ri - rj,
                     force: force_raw * s.rule.factor(m),

@@ -243,13 +243,15 @@ impl Simulation {
     }
 
     /// The liquid bridges of the last evaluated interactions, by input ids (i < j),
-    /// sorted.
+    /// sorted (a collective call on a sample shared over ranks: their normals and
+    /// distances are gathered).
     pub fn bridges(&self) -> Vec<BridgeRecord> {
         self.assert_whole();
         let Some(cap) = &self.capillary else {
             return Vec::new();
         };
-        let mut out = cap.records(&self.state, &self.pairs, &self.buf);
+        let (normal, dist) = self.whole_geometry();
+        let mut out = cap.records(&self.state, &self.pairs, (&normal, &dist));
         for b in &mut out {
             let (i, j) = (self.ids[b.i as usize], self.ids[b.j as usize]);
             if i < j {

@@ -9,11 +9,10 @@ use crate::contact::PairLoad;
 use crate::observe::{carrying, resultants, unbalanced_ratio};
 
 impl Simulation {
-    /// Give every rank of a shared sample every sphere's motion and resultant, every
-    /// pair's normal and distance and the unbalanced-force ratio, after
-    /// [`Simulation::advance`] (a collective call; nothing to do in one process). The
-    /// springs and loads stay with the ranks that keep them: snapshots and contact
-    /// records gather them.
+    /// Give every rank of a shared sample every sphere's motion and resultant and the
+    /// unbalanced-force ratio, after [`Simulation::advance`] (a collective call;
+    /// nothing to do in one process). The springs, loads, normals and distances stay
+    /// with the ranks that keep them: snapshots, contact and bridge records gather them.
     pub fn complete(&mut self) {
         if !std::mem::take(&mut self.pending) {
             return;
@@ -21,11 +20,6 @@ impl Simulation {
         let Some(c) = dist::sample_comm() else {
             return;
         };
-        let bounds = &self.pairs.chunk_start;
-        let buf = &mut self.buf;
-        if self.capillary.is_some() && buf.normal.len() == self.pairs.len() {
-            dist::share_geometry(&*c, bounds, (&mut buf.normal[..], &mut buf.dist[..]));
-        }
         if let Some(o) = &mut self.owner {
             let s = &mut self.state;
             let motion = vec![&mut s.pos[..], &mut s.vel, &mut s.angvel, &mut s.force];
@@ -46,6 +40,8 @@ impl Simulation {
         }
         if self.owner.is_some() {
             self.buf.load = self.whole_loads().into_owned();
+            let (normal, dist) = self.whole_geometry();
+            (self.buf.normal, self.buf.dist) = (normal.into_owned(), dist.into_owned());
             self.buf.load_from = 0;
             self.owner = None;
         }
@@ -76,6 +72,20 @@ impl Simulation {
         match dist::sample_comm().zip(self.owner.as_ref()) {
             Some((c, o)) => dist::gather_loads(&*c, o, &self.buf.load).into(),
             None => self.buf.load[..].into(),
+        }
+    }
+
+    /// Every pair's normal and distance of the last evaluated interactions (bridged
+    /// pairs only are current; none when dry): on a rank of a sample shared over
+    /// ranks, gathered from the ranks that keep them (a collective call).
+    pub(crate) fn whole_geometry(&self) -> (Cow<'_, [DVec3]>, Cow<'_, [f64]>) {
+        let geometry = (&self.buf.normal[..], &self.buf.dist[..]);
+        match dist::sample_comm().zip(self.owner.as_ref()) {
+            Some((c, o)) if self.capillary.is_some() => {
+                let (normal, dist) = dist::gather_geometry(&*c, o, geometry);
+                (normal.into(), dist.into())
+            }
+            _ => (geometry.0.into(), geometry.1.into()),
         }
     }
 
