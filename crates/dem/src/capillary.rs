@@ -26,6 +26,7 @@ mod share;
 pub mod water;
 pub mod wet_end;
 
+pub(crate) use cache::CarryFusion;
 pub use records::BridgeRecord;
 
 use std::ops::Range;
@@ -90,9 +91,12 @@ pub(crate) struct Capillary {
     cache: Vec<PairCache>,
     tables: Vec<PairTable>,
     window: Range<usize>,
-    /// Fusion number per pair and its force factor F'/F (valid where bridged).
+    /// Fusion number and force factor F'/F of the pairs `window` (valid where bridged),
+    /// kept as the caches: `fusion[k]` is pair `window.start + k`'s.
     fusion: Vec<u32>,
     factor: Vec<f64>,
+    /// The length of the pair list the per-pair state is for.
+    n_pairs: usize,
     /// Fusion numbers must be recounted at the next evaluation.
     recount: bool,
     geoms: Vec<BridgeGeom>,
@@ -252,6 +256,7 @@ impl Clone for Capillary {
             window: self.window.clone(),
             fusion: self.fusion.clone(),
             factor: self.factor.clone(),
+            n_pairs: self.n_pairs,
             recount: self.recount,
             geoms: Vec::new(),
             geom_pairs: Vec::new(),
@@ -290,18 +295,34 @@ impl CapillaryHistory {
 }
 
 impl Capillary {
-    /// The state a checkpoint keeps.
-    pub(crate) fn history(&self) -> CapillaryHistory {
+    /// The state a checkpoint keeps, with every pair's fusion number and force factor
+    /// (`whole`: [`Capillary::kept`] of one process, gathered over the ranks of a
+    /// shared sample).
+    pub(crate) fn history(&self, (fusion, factor): (&[u32], &[f64])) -> CapillaryHistory {
         let s = &self.settings;
         CapillaryHistory {
             gamma: s.gamma,
             suction: s.suction,
             rule: s.rule,
             form_within_rupture: s.form_within_rupture,
-            fusion: self.fusion.clone(),
-            factor: self.factor.clone(),
+            fusion: fusion.to_vec(),
+            factor: factor.to_vec(),
             recount: self.recount,
         }
+    }
+
+    /// The fusion numbers and force factors kept here, of the pairs of the window, when
+    /// they are those of a list of `n_pairs` pairs.
+    pub(crate) fn kept(&self, n_pairs: usize) -> Option<(&[u32], &[f64], Range<usize>)> {
+        (self.n_pairs == n_pairs).then(|| (&self.fusion[..], &self.factor[..], self.window.clone()))
+    }
+
+    /// Keep every pair's state from now on, with every pair's fusion numbers and force
+    /// factors `whole` (a rank of a shared sample going on alone).
+    pub(crate) fn keep_whole(&mut self, (fusion, factor): (Vec<u32>, Vec<f64>)) {
+        let recount = self.recount;
+        self.rewindow(0..self.n_pairs);
+        (self.fusion, self.factor, self.recount) = (fusion, factor, recount);
     }
 
     /// The capillary state of `history` with the bridge table `table` (the one it was
@@ -321,6 +342,7 @@ impl Capillary {
             window: 0..n,
             fusion: history.fusion,
             factor: history.factor,
+            n_pairs: n,
             recount: history.recount,
             geoms: Vec::new(),
             geom_pairs: Vec::new(),
@@ -336,6 +358,7 @@ impl Capillary {
             window: 0..0,
             fusion: Vec::new(),
             factor: Vec::new(),
+            n_pairs: 0,
             recount: true,
             geoms: Vec::new(),
             geom_pairs: Vec::new(),
@@ -358,7 +381,7 @@ impl Capillary {
         let same_rule = old.rule == settings.rule;
         self.settings = settings;
         if !same_bridges {
-            self.invalidate(self.fusion.len(), self.window.clone());
+            self.invalidate(self.n_pairs, self.window.clone());
         } else if !same_rule {
             self.recount = true;
         }
@@ -388,7 +411,7 @@ impl Capillary {
     /// (`recount`, or caches dropped), in which case the bridge forces are applied by
     /// [`Capillary::finish`], after the count.
     pub(crate) fn begin(&mut self, n_pairs: usize, recount: bool, window: Range<usize>) -> bool {
-        if self.fusion.len() != n_pairs {
+        if self.n_pairs != n_pairs {
             self.invalidate(n_pairs, window);
         } else if self.window != window {
             self.rewindow(window);
@@ -439,7 +462,12 @@ impl Capillary {
                     bridge,
                     cache,
                     tables,
-                    factor: &factor[w[0] as usize..w[1] as usize],
+                    factor: match (w[0] as usize).checked_sub(self.window.start) {
+                        Some(a) if (w[1] as usize) <= self.window.end => {
+                            &factor[a..a + (w[1] - w[0]) as usize]
+                        }
+                        _ => &[],
+                    },
                     normal,
                     dist,
                     formed: Vec::new(),
@@ -474,7 +502,7 @@ impl Capillary {
         // depend on how long its pair has been listed (and a trimmed list, which drops
         // unbridged pairs, changes nothing).
         for &p in parts.iter().flat_map(|p| &p.broken) {
-            (self.fusion[p as usize], self.factor[p as usize]) = (0, 1.0);
+            self.set_fusion(p, 0);
         }
         if !exact {
             let formed: Vec<u32> = parts
@@ -513,7 +541,7 @@ impl Capillary {
                     if bridge[p] {
                         let (_, w) = locate(pc, dist[e] - pc.rsum, spec);
                         let fp = lerp(pc.force, w) * pc.scale;
-                        apply(f, fp * factor[p], normal[e], dist[e], &mut acc);
+                        apply(f, fp * factor[e], normal[e], dist[e], &mut acc);
                     }
                 }
                 debug_assert_eq!(cache.len(), force.len());
@@ -568,8 +596,16 @@ impl Capillary {
             (c.sum)(&mut counts);
         }
         for (&p, m) in near.iter().zip(counts) {
-            self.fusion[p as usize] = m;
-            self.factor[p as usize] = self.settings.rule.factor(m);
+            self.set_fusion(p, m);
+        }
+    }
+
+    /// Set pair `p`'s fusion number `m` and its force factor, when it is kept here.
+    fn set_fusion(&mut self, p: u32, m: u32) {
+        if let Some(k) = (p as usize).checked_sub(self.window.start)
+            && k < self.fusion.len()
+        {
+            (self.fusion[k], self.factor[k]) = (m, self.settings.rule.factor(m));
         }
     }
 
@@ -642,11 +678,11 @@ impl Capillary {
             }
             _ => parts.to_vec(),
         };
-        for (&p, &m) in self.geom_pairs.iter().zip(&counted) {
-            self.fusion[p as usize] = m;
-            self.factor[p as usize] = self.settings.rule.factor(m);
+        let geom_pairs = std::mem::take(&mut self.geom_pairs);
+        for (&p, &m) in geom_pairs.iter().zip(&counted) {
+            self.set_fusion(p, m);
         }
-        self.geoms = geoms;
+        (self.geoms, self.geom_pairs) = (geoms, geom_pairs);
         self.recount = false;
     }
 }

@@ -215,6 +215,9 @@ static SCRATCH: Mutex<Scratch> = Mutex::new(Scratch {
 /// Bytes a [`Wire`] takes for one [`PairSums`].
 const SUMS_BYTES: usize = 13 * 8;
 
+/// A view of a slice of values as their f64, in place.
+type AsF64s<T> = fn(&mut [T]) -> &mut [f64];
+
 /// A slice of pair loads as the six f64 of each, in place.
 fn load_f64s(v: &mut [PairLoad]) -> &mut [f64] {
     const _: () = assert!(size_of::<PairLoad>() == 6 * 8 && align_of::<PairLoad>() == 8);
@@ -305,7 +308,7 @@ fn gather_own<T: Copy + Default>(
     comm: &dyn Comm,
     own: &Ownership,
     kept: &[T],
-    f64s: fn(&mut [T]) -> &mut [f64],
+    f64s: AsF64s<T>,
     width: usize,
 ) -> Vec<T> {
     let mine = &own.pairs[comm.rank()];
@@ -367,36 +370,96 @@ pub(crate) fn share_sums(
 /// The springs of this rank's pairs of a new list with chunk bounds `bounds`, and those
 /// pairs: carried from the old list's (`old`), `origin` giving each new pair's old
 /// index (`u32::MAX`: a new pair, no spring). Each rank holds the old springs of its
-/// own old pairs (or every pair's, after a restore): those it holds are copied, the
-/// others come from the rank that held them, one send-receive round per other rank
-/// (what each sends follows from `origin` and both lists' bounds alike on every rank).
-/// Counted in [`traffic`].
+/// own old pairs (or every pair's, after a restore): [`carry`].
 pub(crate) fn carry_springs(
     comm: &dyn Comm,
-    old: OldSprings,
+    mut old: OldSprings,
     origin: &[u32],
     bounds: &[u32],
 ) -> (Vec<DVec3>, Range<usize>) {
-    let (me, size) = (comm.rank(), comm.size());
-    let parts = |b: &[u32]| match b.is_empty() {
-        true => vec![0..0; size],
-        false => pair_parts(b, size),
+    let size = comm.size();
+    let held = match &old.window {
+        Some(_) if !old.bounds.is_empty() => pair_parts(&old.bounds, size),
+        Some(_) => vec![0..0; size],
+        None => vec![0..old.shear.len(); size],
     };
-    let new = parts(bounds);
+    let old = (&mut old.shear[..], DVec3::ZERO);
+    carry(comm, (old, vec3_f64s, 3), &held, origin, bounds)
+}
+
+/// The fusion numbers and force factors of this rank's pairs of a new list with chunk
+/// bounds `bounds` ([`carry`]), from those of the old pairs `window` it holds.
+pub(crate) fn carry_fusion(
+    comm: &dyn Comm,
+    (fusion, factor, window): (&[u32], &[f64], Range<usize>),
+    origin: &[u32],
+    bounds: &[u32],
+) -> (Vec<u32>, Vec<f64>) {
+    fn flat(v: &mut [[f64; 2]]) -> &mut [f64] {
+        v.as_flattened_mut()
+    }
+    // Every rank's window: who holds which old pairs' values.
+    let t0 = Instant::now();
+    let mine = [window.start as u64, window.end as u64]
+        .map(u64::to_le_bytes)
+        .concat();
+    let word = |b: &[u8]| u64::from_le_bytes(b.try_into().expect("8 bytes")) as usize;
+    let held: Vec<Range<usize>> = (comm.all_gather(&mine).iter())
+        .map(|b| word(&b[..8])..word(&b[8..]))
+        .collect();
+    let t1 = Instant::now();
+    count(mine.len(), (t0, t0, t1, t1));
+    let mut old: Vec<[f64; 2]> = (fusion.iter().zip(factor))
+        .map(|(&m, &f)| [f64::from(m), f])
+        .collect();
+    // A new pair: m = 0, factor 1.
+    let old = (&mut old[..], [0.0, 1.0]);
+    let (new, _) = carry(comm, (old, flat, 2), &held, origin, bounds);
+    (
+        new.iter().map(|&[m, _]| m as u32).collect(),
+        new.iter().map(|&[_, f]| f).collect(),
+    )
+}
+
+/// The values of this rank's pairs of a new list with chunk bounds `bounds`, and those
+/// pairs, carried from the old list's: `origin` gives each new pair's old index
+/// (`u32::MAX`: a new pair, `empty`); this rank holds `old` of the old pairs
+/// `held[rank]`, every rank's known alike. A value this rank holds is copied, another
+/// comes from the first rank that holds it, one send-receive round per other rank
+/// (`width` f64 per value, `f64s`), counted in [`traffic`].
+fn carry<T: Copy>(
+    comm: &dyn Comm,
+    ((old, empty), f64s, width): ((&mut [T], T), AsF64s<T>, usize),
+    held: &[Range<usize>],
+    origin: &[u32],
+    bounds: &[u32],
+) -> (Vec<T>, Range<usize>) {
+    let (me, size) = (comm.rank(), comm.size());
+    let new = match bounds.is_empty() {
+        true => vec![0..0; size],
+        false => pair_parts(bounds, size),
+    };
     let mine = new[me].clone();
-    let held = old.window.clone().unwrap_or(0..old.shear.len());
-    let at = |o: u32| o as usize - held.start;
-    let mut shear: Vec<DVec3> = origin[mine.clone()]
+    let here = held[me].clone();
+    let at = |o: u32| o as usize - here.start;
+    let mut values: Vec<T> = origin[mine.clone()]
         .iter()
-        .map(|&o| match held.contains(&(o as usize)) {
-            true => old.shear[at(o)],
-            false => DVec3::ZERO,
+        .map(|&o| match here.contains(&(o as usize)) {
+            true => old[at(o)],
+            false => empty,
         })
         .collect();
-    if old.window.is_none() {
-        return (shear, mine);
-    }
-    let was = parts(&old.bounds);
+    // The rank that sends old pair o to a rank that does not hold it: the first that
+    // does (ranges ascending and apart: found by bisection).
+    let apart = held.windows(2).all(|w| w[0].end <= w[1].start);
+    let holder = |o: u32| -> Option<usize> {
+        let o = o as usize;
+        let r = match apart {
+            true => held.partition_point(|h| h.end <= o),
+            false => held.iter().position(|h| h.contains(&o))?,
+        };
+        held.get(r).filter(|h| h.contains(&o)).map(|_| r)
+    };
     let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
     let Scratch { send, recv, .. } = &mut *scratch;
     let t0 = Instant::now();
@@ -405,41 +468,77 @@ pub(crate) fn carry_springs(
         let (to, from) = ((me + k) % size, (me + size - k) % size);
         send.clear();
         for &o in &origin[new[to].clone()] {
-            if held.contains(&(o as usize)) {
-                send.extend(old.shear[at(o)].to_array());
+            if !held[to].contains(&(o as usize)) && holder(o) == Some(me) {
+                send.extend_from_slice(f64s(&mut old[at(o)..at(o) + 1]));
             }
         }
-        // One value more than the springs': no message is empty.
+        // One value more than the pairs': no message is empty.
         send.push(0.0);
-        let theirs = |o: &u32| was[from].contains(&(*o as usize));
+        let theirs = |o: &u32| !here.contains(&(*o as usize)) && holder(*o) == Some(from);
         let coming = origin[mine.clone()].iter().filter(|o| theirs(o)).count();
-        recv.resize(coming * 3 + 1, 0.0);
+        recv.resize(coming * width + 1, 0.0);
         comm.send_receive(to, send, from, recv);
-        let mut v = recv.chunks_exact(3);
-        for (s, o) in shear.iter_mut().zip(&origin[mine.clone()]) {
+        let mut v = recv.chunks_exact(width);
+        for (value, o) in values.iter_mut().zip(&origin[mine.clone()]) {
             if theirs(o) {
-                let x = v.next().expect("a spring for each pair counted");
-                *s = DVec3::new(x[0], x[1], x[2]);
+                let x = v.next().expect("a value for each pair counted");
+                f64s(std::slice::from_mut(value)).copy_from_slice(x);
             }
         }
         sent += send.len() * 8;
     }
     let t1 = Instant::now();
     count(sent, (t0, t0, t1, t1));
-    (shear, mine)
+    (values, mine)
 }
 
 /// Every pair's springs from the springs `shear` of this rank's pairs (its
 /// [`owned_chunks`] of the chunk bounds `bounds`), in pair order, counted in
 /// [`traffic`]: a snapshot's.
 pub(crate) fn gather_springs(comm: &dyn Comm, bounds: &[u32], shear: &[DVec3]) -> Vec<DVec3> {
+    gather_parts(comm, bounds, (shear, DVec3::ZERO), vec3_f64s, 3)
+}
+
+/// Every pair's fusion number and force factor, in pair order, from those this rank
+/// keeps (of the pairs `window`, which holds its [`owned_chunks`] of the chunk bounds
+/// `bounds`), counted in [`traffic`]: what snapshots and bridge records read.
+pub(crate) fn gather_fusion(
+    comm: &dyn Comm,
+    bounds: &[u32],
+    (fusion, factor, window): (&[u32], &[f64], Range<usize>),
+) -> (Vec<u32>, Vec<f64>) {
+    fn flat(v: &mut [[f64; 2]]) -> &mut [f64] {
+        v.as_flattened_mut()
+    }
+    let mine = owned_pairs(Some(comm), bounds);
+    let kept = mine.start.saturating_sub(window.start)..mine.end.saturating_sub(window.start);
+    let pairs: Vec<[f64; 2]> = (fusion[kept.clone()].iter().zip(&factor[kept]))
+        .map(|(&m, &f)| [f64::from(m), f])
+        .collect();
+    let every = gather_parts(comm, bounds, (&pairs, [0.0, 1.0]), flat, 2);
+    (
+        every.iter().map(|&[m, _]| m as u32).collect(),
+        every.iter().map(|&[_, f]| f).collect(),
+    )
+}
+
+/// Every pair's value in pair order from this rank's `mine` (its [`owned_chunks`] of
+/// the chunk bounds `bounds`; `empty` until filled), `width` f64 each (`f64s`): each
+/// rank's part travels, one all-gather, counted in [`traffic`].
+fn gather_parts<T: Copy>(
+    comm: &dyn Comm,
+    bounds: &[u32],
+    (mine, empty): (&[T], T),
+    f64s: AsF64s<T>,
+    width: usize,
+) -> Vec<T> {
     if bounds.is_empty() {
-        return shear.to_vec();
+        return mine.to_vec();
     }
     let parts = pair_parts(bounds, comm.size());
-    let mut every = vec![DVec3::ZERO; parts.last().map_or(0, |r| r.end)];
-    every[parts[comm.rank()].clone()].copy_from_slice(shear);
-    share_parts(comm, vec3_f64s(&mut every), &parts, 3);
+    let mut every = vec![empty; parts.last().map_or(0, |r| r.end)];
+    every[parts[comm.rank()].clone()].copy_from_slice(mine);
+    share_parts(comm, f64s(&mut every), &parts, width);
     every
 }
 

@@ -11,7 +11,9 @@ use glam::DVec3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::capillary::{BridgeRecord, Capillary, CapillarySettings, ChunkStage, SharedCount};
+use crate::capillary::{
+    BridgeRecord, Capillary, CapillarySettings, CarryFusion, ChunkStage, SharedCount,
+};
 use crate::cell::Cell;
 use crate::contact::{self, ContactLaw, Dry, Geometry, PairBuffers, Slots};
 use crate::dist;
@@ -387,8 +389,16 @@ impl Simulation {
                 shared,
                 |origin, pairs, state| {
                     if let Some(cap) = capillary {
-                        let window = dist::owned_pairs(comm.as_deref(), &pairs.chunk_start);
-                        cap.remap(origin, pairs, &state.radius, window);
+                        let bounds = &pairs.chunk_start;
+                        let window = dist::owned_pairs(comm.as_deref(), bounds);
+                        // Shared: the fusion numbers travel to the ranks of their pairs.
+                        let carry = comm.as_ref().map(|c| {
+                            move |kept: (&[u32], &[f64], _)| {
+                                dist::carry_fusion(&**c, kept, origin, bounds)
+                            }
+                        });
+                        let carry = carry.as_ref().map(|f| f as &CarryFusion);
+                        cap.remap(origin, (pairs, &state.radius), window, carry);
                     }
                 },
             );

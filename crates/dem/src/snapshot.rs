@@ -171,7 +171,8 @@ impl Simulation {
             control: self.control,
             servo_integral: self.servo_integral,
             steps: self.steps,
-            capillary: self.capillary.as_ref().map(Capillary::history),
+            capillary: (self.capillary.as_ref().zip(self.whole_fusion()))
+                .map(|(c, (m, f))| c.history((&m, &f))),
         }
     }
 

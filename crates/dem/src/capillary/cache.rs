@@ -7,6 +7,11 @@ use std::ops::Range;
 use rayon::prelude::*;
 
 use super::Capillary;
+
+/// How a rank of a shared sample carries the fusion numbers and force factors it keeps
+/// (of the old list's pairs, window) to its pairs of a rebuilt list.
+pub(crate) type CarryFusion<'a> =
+    dyn Fn((&[u32], &[f64], Range<usize>)) -> (Vec<u32>, Vec<f64>) + 'a;
 use crate::neighbours::Pairs;
 
 /// The per-step part of a pair's cache: rupture gap, force scale, and F* at the two s
@@ -70,19 +75,21 @@ pub(super) fn lerp(v: [f64; 2], w: f64) -> f64 {
 }
 
 impl Capillary {
-    /// Carry the per-pair caches over to the rebuilt pair list `pairs`, keeping those
-    /// of the pairs `window` (see [`Capillary::begin`]): `origin` gives each new pair's
+    /// Carry the per-pair state over to the rebuilt pair list `pairs`, keeping that of
+    /// the pairs `window` (see [`Capillary::begin`]): `origin` gives each new pair's
     /// index in the old list (`u32::MAX` for a new pair, which starts empty, as does one
     /// whose cache this rank did not keep); which sphere is the smaller one is re-read,
-    /// as renumbering may swap i, j.
+    /// as renumbering may swap i, j. The fusion numbers and force factors are history:
+    /// on a rank of a shared sample, `carry` brings those of its new pairs from the
+    /// ranks that kept them (`dist::carry_fusion`).
     pub(crate) fn remap(
         &mut self,
         origin: &[u32],
-        pairs: &Pairs,
-        radius: &[f64],
+        (pairs, radius): (&Pairs, &[f64]),
         window: Range<usize>,
+        carry: Option<&CarryFusion>,
     ) {
-        let len = self.fusion.len();
+        let len = self.n_pairs;
         if len == 0 || origin.iter().any(|&o| o != u32::MAX && o as usize >= len) {
             self.invalidate(origin.len(), window);
             return;
@@ -101,8 +108,14 @@ impl Capillary {
         let (from, mine) = (self.window.start, &origin[window.clone()]);
         self.cache = pick(&self.cache, from, mine, EMPTY);
         self.tables = pick(&self.tables, from, mine, NO_TABLE);
-        self.fusion = pick(&self.fusion, 0, origin, 0);
-        self.factor = pick(&self.factor, 0, origin, 1.0);
+        (self.fusion, self.factor) = match carry {
+            Some(carry) => carry((&self.fusion, &self.factor, self.window.clone())),
+            None => (
+                pick(&self.fusion, from, mine, 0),
+                pick(&self.factor, from, mine, 1.0),
+            ),
+        };
+        self.n_pairs = origin.len();
         let (i, j) = (&pairs.i[window.clone()], &pairs.j[window.clone()]);
         (&mut self.tables, i, j)
             .into_par_iter()
@@ -117,27 +130,39 @@ impl Capillary {
         self.cache.resize(window.len(), EMPTY);
         self.tables.clear();
         self.tables.resize(window.len(), NO_TABLE);
-        self.window = window;
         self.fusion.clear();
-        self.fusion.resize(n_pairs, 0);
+        self.fusion.resize(window.len(), 0);
         self.factor.clear();
-        self.factor.resize(n_pairs, 1.0);
+        self.factor.resize(window.len(), 1.0);
+        self.window = window;
+        self.n_pairs = n_pairs;
         self.recount = true;
     }
 
-    /// Keep the caches of the pairs `window` from now on (those of the pairs it shares
-    /// with the last window carried over, the others empty).
+    /// Keep the state of the pairs `window` from now on: that of the pairs it shares
+    /// with the last window carried over, the others' caches empty and their fusion
+    /// numbers unknown (recounted at the next evaluation; a window only shrinks in a
+    /// run, or grows with every pair's fusion numbers, `Capillary::keep_whole`).
     pub(super) fn rewindow(&mut self, window: Range<usize>) {
-        let mut cache = vec![EMPTY; window.len()];
-        let mut tables = vec![NO_TABLE; window.len()];
-        let old = self.window.clone();
-        let both = window.start.max(old.start)..window.end.min(old.end);
-        if !both.is_empty() {
-            let (new, was) = (both.start - window.start, both.start - old.start);
-            cache[new..new + both.len()].copy_from_slice(&self.cache[was..was + both.len()]);
-            tables[new..new + both.len()].copy_from_slice(&self.tables[was..was + both.len()]);
+        /// `v` of the pairs `old` moved to those of `window`, `empty` for the others.
+        fn moved<T: Copy>(v: &[T], old: &Range<usize>, window: &Range<usize>, empty: T) -> Vec<T> {
+            let mut out = vec![empty; window.len()];
+            let both = window.start.max(old.start)..window.end.min(old.end);
+            if !both.is_empty() {
+                let (new, was) = (both.start - window.start, both.start - old.start);
+                out[new..new + both.len()].copy_from_slice(&v[was..was + both.len()]);
+            }
+            out
         }
-        (self.cache, self.tables, self.window) = (cache, tables, window);
+        let old = self.window.clone();
+        if window.start < old.start || window.end > old.end {
+            self.recount = true;
+        }
+        self.cache = moved(&self.cache, &old, &window, EMPTY);
+        self.tables = moved(&self.tables, &old, &window, NO_TABLE);
+        self.fusion = moved(&self.fusion, &old, &window, 0);
+        self.factor = moved(&self.factor, &old, &window, 1.0);
+        self.window = window;
     }
 
     /// Raw force F (N) and filling angles on i and j of bridged pair `p` at centre

@@ -37,20 +37,20 @@ pub struct BridgeRecord {
 impl Capillary {
     /// Number of current bridges: the length of [`Capillary::records`].
     pub(crate) fn count(&self, pairs: &Pairs) -> usize {
-        let n = pairs.len().min(self.fusion.len());
+        let n = pairs.len().min(self.n_pairs);
         pairs.bridge[..n].iter().filter(|&&b| b).count()
     }
 
     /// Records of the current bridges (volumes looked up from the table), from every
-    /// pair's `normal` and `dist`.
+    /// pair's `normal`, `dist` and fusion number (`fusion`).
     pub(crate) fn records(
         &self,
         state: &State,
         pairs: &Pairs,
-        (normal, dist): (&[DVec3], &[f64]),
+        (normal, dist, fusion): (&[DVec3], &[f64], &[u32]),
     ) -> Vec<BridgeRecord> {
         let s = &self.settings;
-        (0..pairs.len().min(self.fusion.len()))
+        (0..pairs.len().min(self.n_pairs))
             .filter(|&p| pairs.bridge[p])
             .map(|p| {
                 let (i, j) = (pairs.i[p], pairs.j[p]);
@@ -61,7 +61,7 @@ impl Capillary {
                     .table
                     .lookup(sc.r, sc.u_star, sc.length_star((d - ri - rj).max(0.0)))
                     .map_or(0.0, |b| sc.volume(b.volume_star));
-                let m = self.fusion[p];
+                let m = fusion[p];
                 let (force_raw, delta_i, delta_j) = self.evaluate(p, d, &state.radius, pairs);
                 BridgeRecord {
                     i,

@@ -251,7 +251,8 @@ impl Simulation {
             return Vec::new();
         };
         let (normal, dist) = self.whole_geometry();
-        let mut out = cap.records(&self.state, &self.pairs, (&normal, &dist));
+        let fusion = self.whole_fusion().map(|(m, _)| m).unwrap_or_default();
+        let mut out = cap.records(&self.state, &self.pairs, (&normal, &dist, &fusion));
         for b in &mut out {
             let (i, j) = (self.ids[b.i as usize], self.ids[b.j as usize]);
             if i < j {

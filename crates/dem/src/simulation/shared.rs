@@ -8,6 +8,9 @@ use super::*;
 use crate::contact::PairLoad;
 use crate::observe::{carrying, resultants, unbalanced_ratio};
 
+/// Every pair's fusion number and force factor.
+pub(crate) type Fusion<'a> = (Cow<'a, [u32]>, Cow<'a, [f64]>);
+
 impl Simulation {
     /// Give every rank of a shared sample every sphere's motion and resultant and the
     /// unbalanced-force ratio, after [`Simulation::advance`] (a collective call;
@@ -42,6 +45,12 @@ impl Simulation {
             self.buf.load = self.whole_loads().into_owned();
             let (normal, dist) = self.whole_geometry();
             (self.buf.normal, self.buf.dist) = (normal.into_owned(), dist.into_owned());
+            let fusion = self
+                .whole_fusion()
+                .map(|(m, f)| (m.into_owned(), f.into_owned()));
+            if let (Some(cap), Some(whole)) = (&mut self.capillary, fusion) {
+                cap.keep_whole(whole);
+            }
             self.buf.load_from = 0;
             self.owner = None;
         }
@@ -87,6 +96,22 @@ impl Simulation {
             }
             _ => (geometry.0.into(), geometry.1.into()),
         }
+    }
+
+    /// Every pair's fusion number and force factor, when the capillary interaction is on
+    /// (empty before it first evaluates the list): on a rank of a sample shared over
+    /// ranks, which keeps those of its own pairs, gathered from every rank (a
+    /// collective call).
+    pub(crate) fn whole_fusion(&self) -> Option<Fusion<'_>> {
+        let cap = self.capillary.as_ref()?;
+        Some(match (cap.kept(self.pairs.len()), dist::sample_comm()) {
+            (Some(kept), Some(c)) => {
+                let (m, f) = dist::gather_fusion(&*c, &self.pairs.chunk_start, kept);
+                (m.into(), f.into())
+            }
+            (Some((m, f, _)), None) => (m.into(), f.into()),
+            (None, _) => (Cow::Borrowed(&[][..]), Cow::Borrowed(&[][..])),
+        })
     }
 
     /// [`Simulation::unbalanced_force_ratio`] of a sample shared over `comm` (a
