@@ -907,14 +907,31 @@ fn cross_values<T>(
 /// whole only between calls). Needed before anything reads the spheres outside
 /// the halo: a neighbour rebuild, `Simulation::complete`.
 pub(crate) fn share_motion(comm: &dyn Comm, own: &mut Ownership, motion: Vec<&mut [DVec3]>) {
-    let parts: Vec<Range<usize>> = own.spheres.iter().map(|s| s.start * 3..s.end * 3).collect();
     for v in motion {
-        let t = Instant::now();
-        comm.all_gather_parts(vec3_f64s(v), &parts);
-        let t2 = Instant::now();
-        count(parts[comm.rank()].len() * 8, (t, t, t2, t2));
+        share_spheres(comm, own, v);
     }
     own.partial = false;
+}
+
+/// Every sphere's vector from `mine`, this rank's spheres' ([`Ownership`]), in sphere
+/// order: the reference positions of the last neighbour build, for a snapshot or a
+/// sample going on alone.
+pub(crate) fn gather_spheres(comm: &dyn Comm, own: &Ownership, mine: &[DVec3]) -> Vec<DVec3> {
+    let s = &own.spheres[comm.rank()];
+    let mut every = vec![DVec3::ZERO; own.spheres.last().map_or(0, |r| r.end)];
+    every[s.clone()].copy_from_slice(mine);
+    share_spheres(comm, own, &mut every);
+    every
+}
+
+/// Give every rank every rank's spheres' entries of `v` (one per sphere) in place,
+/// counted in [`traffic`].
+fn share_spheres(comm: &dyn Comm, own: &Ownership, v: &mut [DVec3]) {
+    let parts: Vec<Range<usize>> = own.spheres.iter().map(|s| s.start * 3..s.end * 3).collect();
+    let t = Instant::now();
+    comm.all_gather_parts(vec3_f64s(v), &parts);
+    let t2 = Instant::now();
+    count(parts[comm.rank()].len() * 8, (t, t, t2, t2));
 }
 
 /// Give each rank the integrated positions, velocities and angular velocities

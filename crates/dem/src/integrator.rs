@@ -28,15 +28,14 @@ pub struct StepInput<'a> {
     pub dt: f64,
     /// Cundall damping coefficient.
     pub damping: f64,
-    /// Per-sphere pair entries, of the spheres from `adjacency_first` on, indexing
-    /// `pair_load`.
+    /// Per-sphere pair entries, of the spheres from `first` on, indexing `pair_load`.
     pub adjacency: &'a Adjacency,
-    /// The first sphere `adjacency` lists (0: all of them; a rank of a sample shared
-    /// over ranks lists its own spheres, `dist::Ownership`).
-    pub adjacency_first: usize,
+    /// The first sphere `adjacency` and `reference` hold (0: all of them; a rank of a
+    /// sample shared over ranks holds its own spheres', `dist::Ownership`).
+    pub first: usize,
     /// Force (on j) and moment of each pair.
     pub pair_load: &'a [PairLoad],
-    /// Positions at the last neighbour-list build.
+    /// Positions at the last neighbour-list build, of the spheres from `first` on.
     pub reference: &'a [DVec3],
     /// Cell size at the last neighbour-list build.
     pub reference_size: DVec3,
@@ -105,7 +104,7 @@ fn advance(state: &mut State, cell: &mut Cell, input: &StepInput, avx2: Option<A
                 force: &mut force[..n],
                 radius: &radius[range.clone()],
                 mass: &mass[range.clone()],
-                reference: &input.reference[range.clone()],
+                reference: &input.reference[range.start - input.first..range.end - input.first],
                 // The fixed spheres of this chunk, ascending.
                 fixed: &fixed[fixed.partition_point(|&f| (f as usize) < range.start)
                     ..fixed.partition_point(|&f| (f as usize) < range.end)],
@@ -268,7 +267,7 @@ impl<'a> Loads<'a> {
     /// The loads of spheres `range`.
     fn new(input: &StepInput<'a>, range: std::ops::Range<usize>) -> Self {
         let adj = input.adjacency;
-        let rows = range.start - input.adjacency_first..=range.end - input.adjacency_first;
+        let rows = range.start - input.first..=range.end - input.first;
         Loads {
             pair_load: input.pair_load,
             as_j: &adj.as_j,
@@ -390,7 +389,7 @@ mod tests {
             dt: 1e-6,
             damping: 0.2,
             adjacency: &adjacency,
-            adjacency_first: 0,
+            first: 0,
             pair_load: &load,
             reference: &reference,
             reference_size: DVec3::splat(0.99e-2),

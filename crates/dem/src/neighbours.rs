@@ -155,7 +155,12 @@ pub struct Neighbours {
     skin: f64,
     range: f64,
     r_max: f64,
+    /// Positions at the last build of the spheres from `ref_first` on: every sphere's,
+    /// but on a rank of a sample shared over ranks, which keeps its own
+    /// ([`Neighbours::keep_reference`]; a checkpoint holds every sphere's).
     ref_pos: Vec<DVec3>,
+    #[serde(skip)]
+    ref_first: usize,
     ref_size: DVec3,
     max_disp2: [f64; 2],
     stale: bool,
@@ -177,6 +182,7 @@ impl Neighbours {
             range,
             r_max,
             ref_pos: Vec::new(),
+            ref_first: 0,
             ref_size: DVec3::ONE,
             max_disp2: [0.0; 2],
             stale: true,
@@ -228,9 +234,25 @@ impl Neighbours {
         &self.adjacency
     }
 
-    /// Reference positions of the last build (for the displacement check).
-    pub fn reference(&self) -> (&[DVec3], DVec3) {
-        (&self.ref_pos, self.ref_size)
+    /// Reference positions of the last build (for the displacement check), of the
+    /// spheres from the one it gives on, and the cell size then.
+    pub fn reference(&self) -> (&[DVec3], usize, DVec3) {
+        (&self.ref_pos, self.ref_first, self.ref_size)
+    }
+
+    /// Keep the reference positions of the spheres `spheres` only (which it holds): a
+    /// rank of a shared sample reads those of its own.
+    pub(crate) fn keep_reference(&mut self, spheres: Range<usize>) {
+        if (self.ref_first, self.ref_pos.len()) != (spheres.start, spheres.len()) {
+            let from = spheres.start - self.ref_first;
+            self.ref_pos = self.ref_pos[from..from + spheres.len()].to_vec();
+            self.ref_first = spheres.start;
+        }
+    }
+
+    /// Hold every sphere's reference positions, `whole`, from now on.
+    pub(crate) fn set_reference(&mut self, whole: Vec<DVec3>) {
+        (self.ref_pos, self.ref_first) = (whole, 0);
     }
 
     /// Record the two largest squared non-affine displacements of distinct spheres
@@ -329,6 +351,7 @@ impl Neighbours {
         drop(origin);
         self.adjacency = Adjacency::build(n, pairs);
         self.ref_pos.clone_from(&state.pos);
+        self.ref_first = 0;
         self.ref_size = cell.size;
         self.max_disp2 = [0.0; 2];
         self.stale = false;

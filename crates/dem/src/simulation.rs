@@ -288,16 +288,17 @@ impl Simulation {
         );
         let t = self.timers.lap(Stage::Cell, t);
         let comm = dist::sample_comm();
-        let (reference, reference_size) = self.neighbours.reference();
+        let (reference, reference_first, reference_size) = self.neighbours.reference();
         // A sample shared over ranks: each advances its own spheres from the loads it
         // keeps, then all exchange.
         let shared = comm.as_ref().zip(self.owner.as_ref());
         let owned = shared.map(|(c, o)| o.own_spheres(&**c));
+        debug_assert_eq!(reference_first, owned.map_or(0, |(first, _)| first));
         let input = StepInput {
             dt: self.dt,
             damping: self.material.damping,
             adjacency: shared.map_or(self.neighbours.adjacency(), |(_, o)| o.adjacency()),
-            adjacency_first: owned.map_or(0, |(first, _)| first),
+            first: reference_first,
             pair_load: &self.buf.load,
             reference,
             reference_size,
@@ -416,6 +417,9 @@ impl Simulation {
             let spheres = (self.state.len(), self.neighbours.adjacency());
             let build = self.neighbours.rebuilds();
             let o = dist::Ownership::of(self.owner.take(), &**c, list, spheres, build);
+            // A rank reads the reference positions of its own spheres only.
+            let (first, end) = o.own_spheres(&**c);
+            self.neighbours.keep_reference(first..end);
             self.owner = Some(o);
         }
         // A rank of a shared sample keeps the loads of the pairs on its spheres only.

@@ -166,7 +166,7 @@ impl Simulation {
             clump: self.clump.clone(),
             ids: self.ids.clone(),
             pairs: self.whole_pairs(),
-            neighbours: self.neighbours.clone(),
+            neighbours: self.whole_neighbours(),
             dt: self.dt,
             control: self.control,
             servo_integral: self.servo_integral,

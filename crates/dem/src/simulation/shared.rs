@@ -42,6 +42,9 @@ impl Simulation {
             self.pairs = self.whole_pairs();
         }
         if self.owner.is_some() {
+            if let Some(whole) = self.whole_reference() {
+                self.neighbours.set_reference(whole);
+            }
             self.buf.load = self.whole_loads().into_owned();
             let (normal, dist) = self.whole_geometry();
             (self.buf.normal, self.buf.dist) = (normal.into_owned(), dist.into_owned());
@@ -72,6 +75,26 @@ impl Simulation {
             },
             _ => p.clone(),
         }
+    }
+
+    /// The neighbour-list bookkeeping with every sphere's reference positions: on a rank
+    /// of a sample shared over ranks, which keeps its own spheres', gathered from every
+    /// rank (a collective call).
+    pub(crate) fn whole_neighbours(&self) -> Neighbours {
+        let mut whole = self.neighbours.clone();
+        if let Some(reference) = self.whole_reference() {
+            whole.set_reference(reference);
+        }
+        whole
+    }
+
+    /// Every sphere's reference position of the last neighbour build, gathered from
+    /// every rank of a sample shared over ranks (a collective call; `None` in one
+    /// process, which holds them).
+    fn whole_reference(&self) -> Option<Vec<DVec3>> {
+        let (c, o) = dist::sample_comm().zip(self.owner.as_ref())?;
+        let (reference, _, _) = self.neighbours.reference();
+        Some(dist::gather_spheres(&*c, o, reference))
     }
 
     /// Every pair's load of the last evaluated interactions: on a rank of a sample
