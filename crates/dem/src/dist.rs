@@ -460,8 +460,8 @@ fn carry<T: Copy>(
         };
         held.get(r).filter(|h| h.contains(&o)).map(|_| r)
     };
-    let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
-    let Scratch { send, recv, .. } = &mut *scratch;
+    // Buffers of its own (once per neighbour build; the step's exchanges share theirs).
+    let (mut send, mut recv) = (Vec::new(), Vec::new());
     let t0 = Instant::now();
     let mut sent = 0;
     for k in 1..size {
@@ -477,7 +477,7 @@ fn carry<T: Copy>(
         let theirs = |o: &u32| !here.contains(&(*o as usize)) && holder(*o) == Some(from);
         let coming = origin[mine.clone()].iter().filter(|o| theirs(o)).count();
         recv.resize(coming * width + 1, 0.0);
-        comm.send_receive(to, send, from, recv);
+        comm.send_receive(to, &send, from, &mut recv);
         let mut v = recv.chunks_exact(width);
         for (value, o) in values.iter_mut().zip(&origin[mine.clone()]) {
             if theirs(o) {
@@ -1227,6 +1227,153 @@ mod tests {
         assert_eq!(owned_chunks(&bounds, 1, 3), 2..4);
         // No pairs: rank 0 owns every (empty) chunk.
         assert_eq!(owned_chunks(&[0], 0, 3), 0..0);
+    }
+
+    /// Messages in flight between threads, in order, by (from, to).
+    type Mailboxes = std::collections::HashMap<(usize, usize), Vec<Vec<f64>>>;
+
+    /// `size` ranks as threads of this process, exchanging through shared memory.
+    struct Threads {
+        size: usize,
+        barrier: std::sync::Barrier,
+        posted: Mutex<Vec<Vec<u8>>>,
+        /// Messages in flight, by (from, to).
+        mail: Mutex<Mailboxes>,
+        arrived: std::sync::Condvar,
+    }
+
+    /// One rank of [`Threads`].
+    struct Thread<'a>(usize, &'a Threads);
+
+    impl Comm for Thread<'_> {
+        fn rank(&self) -> usize {
+            self.0
+        }
+        fn size(&self) -> usize {
+            self.1.size
+        }
+        fn all_gather_into(
+            &self,
+            mine: &[u8],
+            _: Option<&[usize]>,
+            all: &mut Vec<u8>,
+            at: &mut Vec<Range<usize>>,
+        ) {
+            let hub = self.1;
+            hub.posted.lock().unwrap()[self.0] = mine.to_vec();
+            hub.barrier.wait();
+            all.clear();
+            at.clear();
+            for v in hub.posted.lock().unwrap().iter() {
+                at.push(all.len()..all.len() + v.len());
+                all.extend_from_slice(v);
+            }
+            hub.barrier.wait();
+        }
+        fn all_gather_parts(&self, data: &mut [f64], parts: &[Range<usize>]) {
+            let mine: Vec<u8> = (data[parts[self.0].clone()].iter())
+                .flat_map(|v| v.to_le_bytes())
+                .collect();
+            let (mut all, mut at) = (Vec::new(), Vec::new());
+            self.all_gather_into(&mine, None, &mut all, &mut at);
+            for (part, r) in parts.iter().zip(at) {
+                let values = all[r].chunks_exact(8).map(f64_of);
+                data[part.clone()]
+                    .iter_mut()
+                    .zip(values)
+                    .for_each(|(d, v)| *d = v);
+            }
+        }
+        fn send_receive(&self, to: usize, send: &[f64], from: usize, recv: &mut [f64]) {
+            let hub = self.1;
+            let mut mail = hub.mail.lock().unwrap();
+            mail.entry((self.0, to)).or_default().push(send.to_vec());
+            hub.arrived.notify_all();
+            let got = loop {
+                match mail.get_mut(&(from, self.0)).filter(|q| !q.is_empty()) {
+                    Some(q) => break q.remove(0),
+                    None => mail = hub.arrived.wait(mail).unwrap(),
+                }
+            };
+            recv[..got.len()].copy_from_slice(&got);
+        }
+    }
+
+    /// What `f` returns on each of `size` ranks run as threads, in rank order.
+    fn on_ranks<T: Send>(size: usize, f: impl Fn(&dyn Comm) -> T + Sync) -> Vec<T> {
+        let hub = Threads {
+            size,
+            barrier: std::sync::Barrier::new(size),
+            posted: Mutex::new(vec![Vec::new(); size]),
+            mail: Mutex::new(Default::default()),
+            arrived: std::sync::Condvar::new(),
+        };
+        std::thread::scope(|s| {
+            let ranks: Vec<_> = (0..size)
+                .map(|r| {
+                    let (hub, f) = (&hub, &f);
+                    s.spawn(move || f(&Thread(r, hub)))
+                })
+                .collect();
+            ranks.into_iter().map(|h| h.join().unwrap()).collect()
+        })
+    }
+
+    #[test]
+    fn fusion_numbers_follow_their_pairs_to_any_rank_and_gather_whole() {
+        // An old list of 3,000 pairs in chunks of 100 and a new one of 3,500 in chunks
+        // of 250: each new pair is an old one (in another place) or new (u32::MAX).
+        let old_bounds: Vec<u32> = (0..=30).map(|c| c * 100).collect();
+        let new_bounds: Vec<u32> = (0..=14).map(|c| c * 250).collect();
+        let origin: Vec<u32> = (0..3500u32)
+            .map(|p| {
+                if p % 7 == 3 {
+                    u32::MAX
+                } else {
+                    (p * 1031) % 3000
+                }
+            })
+            .collect();
+        let fusion: Vec<u32> = (0..3000).map(|p| p % 5).collect();
+        let factor: Vec<f64> = fusion.iter().map(|&m| 1.0 / (1.0 + f64::from(m))).collect();
+        let want = |o: u32| match o {
+            u32::MAX => (0, 1.0),
+            o => (fusion[o as usize], factor[o as usize]),
+        };
+        let want: Vec<(u32, f64)> = origin.iter().map(|&o| want(o)).collect();
+        for size in 1..=4 {
+            // Each rank holds its own old pairs (a run), or every one (a restore).
+            for whole in [false, true] {
+                let parts = on_ranks(size, |c| {
+                    let held = match whole {
+                        true => 0..3000,
+                        false => owned_pairs(Some(c), &old_bounds),
+                    };
+                    let kept = (&fusion[held.clone()], &factor[held.clone()], held);
+                    let (m, f) = carry_fusion(c, kept, &origin, &new_bounds);
+                    let mine = owned_pairs(Some(c), &new_bounds);
+                    assert_eq!((m.len(), f.len()), (mine.len(), mine.len()));
+                    // Gathered back whole from every rank's new pairs.
+                    let every = gather_fusion(c, &new_bounds, (&m, &f, mine));
+                    (m.into_iter().zip(f).collect::<Vec<_>>(), every)
+                });
+                let carried: Vec<(u32, f64)> = parts.iter().flat_map(|p| p.0.clone()).collect();
+                assert_eq!(carried, want, "{size} ranks, whole {whole}");
+                for (_, (m, f)) in &parts {
+                    let every: Vec<(u32, f64)> = m.iter().copied().zip(f.iter().copied()).collect();
+                    assert_eq!(every, want, "gathered on {size} ranks");
+                }
+            }
+        }
+        // More ranks than chunks: some hold nothing, some get nothing.
+        let few = [0, 2000, 3000];
+        let carried = on_ranks(4, |c| {
+            let held = owned_pairs(Some(c), &few);
+            let kept = (&fusion[held.clone()], &factor[held.clone()], held);
+            carry_fusion(c, kept, &origin[..2000], &few[..2])
+        });
+        let m: Vec<u32> = carried.iter().flat_map(|(m, _)| m.clone()).collect();
+        assert_eq!(m, want[..2000].iter().map(|w| w.0).collect::<Vec<_>>());
     }
 
     #[test]
