@@ -5,7 +5,7 @@
 # build, and LIGGGHTS on 1 and 2 ranks, at 10k and 80k spheres, dry and wet (10 kPa,
 # sscc only), with the exchange's bytes, messages and seconds per step, the halo
 # spheres and pair loads each rank receives per step, and the peak
-# resident memory of rank 0.
+# resident memory of rank 0 and of the largest rank.
 #
 #   validation/mpi_ranks.sh SSCC_BIN SSCC_MPI_BIN PACKDIR OUT.jsonl [ROUNDS]
 #
@@ -47,6 +47,7 @@ print(json.dumps({
        for k in ("encode", "gather", "decode")},
     "step_ms": 1e3 * d["wall_seconds"] / d["steps"],
     "rss_rank0_b_per_sphere": (d["resident_peak_bytes"] or 0) / d["particles"],
+    "rss_max_rank_b_per_sphere": max(d.get("resident_peak_bytes_ranks") or [0]) / d["particles"],
     "pairs_per_particle": d["pairs_per_particle"],
 }))
 PY

@@ -272,6 +272,28 @@ fn a_triaxial_matrix_and_a_packing_are_the_same_on_one_to_three_ranks() {
     assert_eq!(printed.matches("spheres, porosity").count(), 1, "{printed}");
     let line = std::fs::read_to_string(tmp.path().join("line.txt")).unwrap();
     assert_eq!(line, packing, "pack on 2 ranks, summary line");
+    // A benchmark of it on 2 ranks reports every rank's peak memory and the exchange.
+    let args = [
+        "bench",
+        "--packing",
+        "line.txt",
+        "--steps",
+        "20",
+        "--repeat",
+        "1",
+    ];
+    let args: Vec<&str> = args
+        .into_iter()
+        .chain(["--warmup", "1", "--json"])
+        .collect();
+    let printed = ok(sscc(2, tmp.path(), &args), "bench").stdout;
+    let bench: serde_json::Value = serde_json::from_slice(&printed).unwrap();
+    assert_eq!(bench["ranks"], 2);
+    let peaks = bench["resident_peak_bytes_ranks"].as_array().unwrap();
+    assert_eq!(peaks.len(), 2, "{bench}");
+    assert_eq!(peaks[0], bench["resident_peak_bytes"]);
+    assert!(peaks.iter().all(|p| p.as_f64().unwrap() > 1e6), "{bench}");
+    assert!(bench["exchange"]["bytes_per_step"].as_f64().unwrap() > 0.0);
 }
 
 /// `claims.json` without its times (every key naming seconds).

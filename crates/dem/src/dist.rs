@@ -100,6 +100,17 @@ pub fn any_rank(flag: bool) -> bool {
     }
 }
 
+/// Every rank's `value`, in rank order (`[value]` when no sample is shared): a collective
+/// call of the ranks of the shared sample, e.g. each rank's peak memory.
+pub fn each_rank(value: u64) -> Vec<u64> {
+    match sample_comm() {
+        Some(c) => (c.all_gather(&value.to_le_bytes()).iter())
+            .map(|b| u64::from_le_bytes(b[..8].try_into().expect("8 bytes")))
+            .collect(),
+        None => vec![value],
+    }
+}
+
 /// The number of ranks the simulations of this process share their samples over (1:
 /// none).
 pub fn sample_ranks() -> usize {

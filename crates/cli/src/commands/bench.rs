@@ -179,6 +179,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .collect();
     let bridges = sim.bridge_count();
     let resident = resident_bytes();
+    // Every rank's peak: the largest is what a rank of this sample needs.
+    let peaks = dem::dist::each_rank(resident.map_or(0, |r| r.1));
+    let peaks = resident.map(|_| peaks);
     let (ranks, after) = (dem::dist::sample_ranks(), dem::dist::traffic());
     let per_step = |x: u64| x as f64 / args.steps as f64;
     let exchange = json!({
@@ -214,6 +217,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "suction_stress_kpa": sim.stress().suction_stress() / 1e3,
             "resident_bytes": resident.map(|r| r.0),
             "resident_peak_bytes": resident.map(|r| r.1),
+            "resident_peak_bytes_ranks": peaks,
             "load_seconds": load_seconds,
             "startup_seconds": startup_seconds,
             "stages": stages,
@@ -233,6 +237,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             println!(
                 "  {ranks} ranks: {exchange} (per step: this rank's bytes and exchanges, the halo spheres and loads it received; seconds in the exchanges)"
             );
+            if let Some(peaks) = &peaks {
+                let mb: Vec<String> = peaks
+                    .iter()
+                    .map(|&b| format!("{:.1}", b as f64 / 1e6))
+                    .collect();
+                println!("  peak memory by rank: {} MB", mb.join(", "));
+            }
         }
         for s in Stage::ALL {
             let t = timers.get(s).as_secs_f64();
