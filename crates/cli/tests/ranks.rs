@@ -162,6 +162,14 @@ fn a_wet_path_gives_the_same_states_on_one_to_four_ranks_and_resumed_on_two() {
         // And what rank 0 exchanged (null in one process).
         let sent = summary["exchange"]["bytes_sent"].as_u64();
         assert_eq!(sent.is_some_and(|b| b > 0), ranks > 1, "{out}: {sent:?}");
+        // With every rank's peak memory (Linux).
+        if let Some(peaks) = summary["exchange"]["peak_memory_bytes"].as_array() {
+            assert_eq!(peaks.len(), ranks, "{out}");
+            assert!(
+                peaks.iter().all(|p| p.as_u64().unwrap() > 1 << 20),
+                "{peaks:?}"
+            );
+        }
     }
     // Ranks × threads: two ranks of two threads each (unbound: mpirun binds each rank to
     // one core by default).

@@ -10,6 +10,7 @@ pub mod error;
 pub mod experiment;
 pub mod lattice_drying;
 pub mod limits;
+pub mod memory;
 pub mod output;
 pub mod pack;
 pub mod plot;

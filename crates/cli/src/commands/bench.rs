@@ -20,6 +20,7 @@ use serde_json::json;
 
 use super::SurfaceTension;
 use sscc::input_error;
+use sscc::memory::resident_bytes;
 use sscc::units::{Dimension, parse_quantity};
 
 /// Arguments of `sscc bench`.
@@ -62,17 +63,6 @@ pub fn load_packing(path: &std::path::Path) -> anyhow::Result<Packing> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| input_error!("cannot read {}: {e}", path.display()))?;
     Packing::read_yade_text(&text).map_err(|e| input_error!("{}: {e}", path.display()))
-}
-
-/// Resident memory of this process now and at its peak (bytes), from /proc (Linux);
-/// None elsewhere.
-fn resident_bytes() -> Option<(u64, u64)> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let field = |name: &str| -> Option<u64> {
-        let line = status.lines().find(|l| l.starts_with(name))?;
-        Some(line.split_whitespace().nth(1)?.parse::<u64>().ok()? * 1024)
-    };
-    Some((field("VmRSS:")?, field("VmHWM:")?))
 }
 
 /// CPU time of all threads of this process (s), from /proc (Linux); None elsewhere.
@@ -180,8 +170,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let bridges = sim.bridge_count();
     let resident = resident_bytes();
     // Every rank's peak: the largest is what a rank of this sample needs.
-    let peaks = dem::dist::each_rank(resident.map_or(0, |r| r.1));
-    let peaks = resident.map(|_| peaks);
+    let peaks = sscc::memory::peak_by_rank(resident);
     let (ranks, after) = (dem::dist::sample_ranks(), dem::dist::traffic());
     let per_step = |x: u64| x as f64 / args.steps as f64;
     let exchange = json!({

@@ -70,7 +70,7 @@ struct Summary<'a> {
 }
 
 /// The exchanges of rank 0 with the other ranks sharing the sample, in all so far: the
-/// communication cost of a run over ranks.
+/// communication cost of a run over ranks, with the memory each rank needed.
 #[derive(Serialize)]
 struct Exchange {
     /// Bytes rank 0 sent.
@@ -79,6 +79,9 @@ struct Exchange {
     messages: u64,
     /// Seconds spent in them (waiting for slower ranks included).
     seconds: f64,
+    /// Every rank's peak resident memory so far (bytes, in rank order; null where the
+    /// system does not say).
+    peak_memory_bytes: Option<Vec<u64>>,
 }
 
 impl Exchange {
@@ -90,6 +93,7 @@ impl Exchange {
                 bytes_sent: t.bytes_sent,
                 messages: t.exchanges,
                 seconds: t.seconds,
+                peak_memory_bytes: crate::memory::peak_by_rank(crate::memory::resident_bytes()),
             }
         })
     }
