@@ -31,6 +31,7 @@ pub use records::BridgeRecord;
 
 use std::ops::Range;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU32, Ordering};
 
 use bridge::PairScale;
 use glam::DVec3;
@@ -39,10 +40,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::contact::{Geometry, PairBuffers, PairLoad, PairStage, Slots, gap_touches, touching};
 use crate::neighbours::{Adjacency, Pairs};
-use crate::par::{split_at_bounds, split_window};
+use crate::par::{fixed_bounds, split_at_bounds, split_window};
 use crate::stress::{PairSums, SymmetricSums};
 use cache::{EMPTY, NO_TABLE, PairCache, PairTable, lerp, locate};
-use fusion::{BridgeGeom, FusionRule, FusionWorkspace, overlaps};
+use fusion::{FusionRule, SphereEnds, overlaps};
 
 /// Capillary parameters of a simulation. Its `suction` is the one owner of the suction
 /// inside the engine: [`Simulation::set_suction`](crate::Simulation::set_suction)
@@ -81,7 +82,7 @@ fn apply(load: &mut PairLoad, fp: f64, n: DVec3, d: f64, acc: &mut SymmetricSums
 }
 
 /// Per-pair capillary state: settings, per-pair caches (valid for one suction and one
-/// pair list) and the fusion workspace.
+/// pair list) and the recount's list of bridges.
 #[derive(Debug)]
 pub(crate) struct Capillary {
     settings: CapillarySettings,
@@ -99,9 +100,8 @@ pub(crate) struct Capillary {
     n_pairs: usize,
     /// Fusion numbers must be recounted at the next evaluation.
     recount: bool,
-    geoms: Vec<BridgeGeom>,
+    /// The bridged pairs of the last recount, ascending (its counts are kept in this order).
     geom_pairs: Vec<u32>,
-    workspace: FusionWorkspace,
 }
 
 /// What the capillary stage of one chunk leaves for [`Capillary::finish`]: the bridges
@@ -247,7 +247,7 @@ impl Capillary {
 }
 
 impl Clone for Capillary {
-    /// A copy with a fresh fusion workspace (its buffers are scratch space).
+    /// A copy with a fresh list of bridges for the fusion recount (scratch space).
     fn clone(&self) -> Self {
         Capillary {
             settings: self.settings.clone(),
@@ -258,9 +258,7 @@ impl Clone for Capillary {
             factor: self.factor.clone(),
             n_pairs: self.n_pairs,
             recount: self.recount,
-            geoms: Vec::new(),
             geom_pairs: Vec::new(),
-            workspace: FusionWorkspace::new(),
         }
     }
 }
@@ -344,9 +342,7 @@ impl Capillary {
             factor: history.factor,
             n_pairs: n,
             recount: history.recount,
-            geoms: Vec::new(),
             geom_pairs: Vec::new(),
-            workspace: FusionWorkspace::new(),
         }
     }
 
@@ -360,9 +356,7 @@ impl Capillary {
             factor: Vec::new(),
             n_pairs: 0,
             recount: true,
-            geoms: Vec::new(),
             geom_pairs: Vec::new(),
-            workspace: FusionWorkspace::new(),
         }
     }
 
@@ -516,7 +510,7 @@ impl Capillary {
             return parts.into_iter().map(|p| p.sums).collect();
         }
         let geometry = (&buf.normal[..], &buf.dist[..], slots);
-        self.count_fusion((radius, pairs), geometry, shared);
+        self.count_fusion((radius, pairs), geometry, (adjacency, shared));
         let spec = self.settings.table.spec();
         let (factor, bridge) = (&self.factor, &pairs.bridge);
         let bounds = &pairs.chunk_start;
@@ -616,73 +610,56 @@ impl Capillary {
         ends_of(&bridges_on_spheres_of(formed, pairs, adjacency), pairs)
     }
 
-    /// Recount the fusion number of every bridge.
+    /// Recount the fusion number of every bridge: sphere by sphere (in parallel over
+    /// chunks of spheres), the overlaps of the bridge ends on it (found through
+    /// `adjacency`), each end's count added to its bridge's. Shared over ranks, each
+    /// counts the ends on its own spheres and the integer parts are added.
     fn count_fusion(
         &mut self,
         (radius, pairs): (&[f64], &Pairs),
         (normal, dist, slots): (&[DVec3], &[f64], Slots),
-        shared: Option<SharedCount>,
+        (adjacency, shared): (&Adjacency, Option<SharedCount>),
     ) {
-        let n_spheres = radius.len();
-        let spheres = shared.as_ref().map_or(0..n_spheres, |s| s.spheres.clone());
-        let here = |p: u32| {
-            let (i, j) = (pairs.i[p as usize] as usize, pairs.j[p as usize] as usize);
-            spheres.contains(&i) || spheres.contains(&j)
-        };
+        let spheres = shared
+            .as_ref()
+            .map_or(0..radius.len(), |s| s.spheres.clone());
         self.geom_pairs.clear();
         self.geom_pairs.par_extend(
             (0..pairs.len() as u32)
                 .into_par_iter()
                 .filter(|&p| pairs.bridge[p as usize]),
         );
-        // Shared: only the bridges with an end on this rank's spheres are placed (their
-        // positions in `geom_pairs`); one process places every bridge.
-        let placed: Option<Vec<u32>> = shared.as_ref().map(|_| {
-            let all = &self.geom_pairs;
-            (0..all.len() as u32)
-                .into_par_iter()
-                .filter(|&k| here(all[k as usize]))
-                .collect()
-        });
-        let mut geoms = std::mem::take(&mut self.geoms);
-        geoms.clear();
-        let geom = |p: u32| {
-            let (p, e) = (p as usize, slots.at(p as usize));
-            let (_, delta_i, delta_j) = self.evaluate(p, dist[e], radius, pairs);
-            BridgeGeom {
-                i: pairs.i[p],
-                j: pairs.j[p],
-                normal: normal[e],
-                delta_i,
-                delta_j,
-            }
-        };
-        match &placed {
-            Some(placed) => geoms.par_extend(
-                placed
-                    .par_iter()
-                    .map(|&k| geom(self.geom_pairs[k as usize])),
-            ),
-            None => geoms.par_extend(self.geom_pairs.par_iter().map(|&p| geom(p))),
-        }
-        let parts = self.workspace.compute_part(n_spheres, &geoms, spheres);
-        let counted = match (&shared, &placed) {
-            (Some(s), Some(placed)) => {
-                // Every rank's parts, bridge by bridge in `geom_pairs` order, added.
-                let mut all = vec![0; self.geom_pairs.len()];
-                for (&k, &m) in placed.iter().zip(parts) {
-                    all[k as usize] = m;
+        let bridges = &self.geom_pairs;
+        let counts: Vec<AtomicU32> = (0..bridges.len()).map(|_| AtomicU32::new(0)).collect();
+        let bounds = fixed_bounds(spheres.len());
+        bounds.par_windows(2).for_each(|w| {
+            let mut on = SphereEnds::default();
+            for s in spheres.start + w[0] as usize..spheres.start + w[1] as usize {
+                on.clear();
+                for (p, on_i) in bridges_on(s as u32, pairs, adjacency) {
+                    let e = slots.at(p as usize);
+                    let (_, delta_i, delta_j) = self.evaluate(p as usize, dist[e], radius, pairs);
+                    match on_i {
+                        true => on.push(p, normal[e], delta_i),
+                        false => on.push(p, -normal[e], delta_j),
+                    }
                 }
-                (s.sum)(&mut all);
-                all
+                for (p, fused) in on.count().filter(|&(_, f)| f > 0) {
+                    let k = bridges.binary_search(&p).expect("a bridge counted");
+                    counts[k].fetch_add(fused, Ordering::Relaxed);
+                }
             }
-            _ => parts.to_vec(),
-        };
+        });
+        let mut counted: Vec<u32> = counts.into_iter().map(AtomicU32::into_inner).collect();
+        if let Some(s) = &shared {
+            // Every rank's parts, bridge by bridge in `geom_pairs` order, added.
+            (s.sum)(&mut counted);
+        }
         let geom_pairs = std::mem::take(&mut self.geom_pairs);
         for (&p, &m) in geom_pairs.iter().zip(&counted) {
             self.set_fusion(p, m);
         }
-        (self.geoms, self.geom_pairs) = (geoms, geom_pairs);
+        self.geom_pairs = geom_pairs;
         self.recount = false;
     }
 }

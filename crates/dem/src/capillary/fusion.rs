@@ -4,13 +4,8 @@
 //! their branch vectors from s, each δ being the filling angle on s. The fusion number
 //! m of a bridge counts its overlapping bridges on both of its spheres.
 
-use std::ops::Range;
-
 use glam::DVec3;
-use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-
-use crate::par::{fixed_bounds, split_at_bounds};
 
 /// One bridge as seen by the fusion pass.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,7 +66,7 @@ struct End {
 
 /// Whether two bridge ends on one sphere, each given by its unit direction from the
 /// sphere's centre and its filling angle (rad), overlap: the test of
-/// [`FusionWorkspace::compute`], for counting a few bridges without the whole pass.
+/// [`SphereEnds::count`], for counting a few bridges without the whole pass.
 pub(crate) fn overlaps(a: (DVec3, f64), b: (DVec3, f64)) -> bool {
     End::new(0, a.0, a.1).overlaps(&End::new(1, b.0, b.1))
 }
@@ -79,26 +74,15 @@ pub(crate) fn overlaps(a: (DVec3, f64), b: (DVec3, f64)) -> bool {
 impl End {
     /// The end of bridge `bridge` in direction `dir` with filling angle `delta`.
     fn new(bridge: u32, dir: DVec3, delta: f64) -> End {
-        let mut end = End::placed(bridge, dir, delta);
-        end.complete();
-        end
-    }
-
-    /// [`End::new`] but for the sine and cosine, which [`End::complete`] fills in.
-    fn placed(bridge: u32, dir: DVec3, delta: f64) -> End {
+        let (sin, cos) = delta.sin_cos();
         End {
             bridge,
             fused: 0,
             dir,
-            cos: 1.0,
-            sin: 0.0,
+            cos,
+            sin,
             delta,
         }
-    }
-
-    /// Fill in the sine and cosine of the filling angle.
-    fn complete(&mut self) {
-        (self.sin, self.cos) = self.delta.sin_cos();
     }
 
     /// Whether this end and `other` (on the same sphere) overlap: their angular
@@ -113,115 +97,69 @@ impl End {
     }
 }
 
-/// Reusable buffers for the fusion pass (one per simulation, to avoid allocating each step).
+/// The bridge ends on one sphere at a time, and the overlaps of each with the others
+/// there: a bridge's m is the sum of its two ends' counts (on its two spheres).
 #[derive(Debug, Default)]
-pub struct FusionWorkspace {
+pub struct SphereEnds {
     ends: Vec<End>,
-    start: Vec<u32>,
-    /// Position in `ends` of each bridge's end on sphere i and on sphere j.
-    slots: Vec<[u32; 2]>,
-    /// Next free slot per sphere while filling `ends`.
-    fill: Vec<u32>,
-    fusion: Vec<u32>,
 }
 
-impl FusionWorkspace {
-    /// Empty workspace.
-    pub fn new() -> Self {
-        Self::default()
-    }
-
-    /// Fusion number m of every bridge (same order as `bridges`). Deterministic and
-    /// parallel over spheres.
-    pub fn compute(&mut self, n_spheres: usize, bridges: &[BridgeGeom]) -> &[u32] {
-        self.compute_part(n_spheres, bridges, 0..n_spheres)
-    }
-
-    /// The part of every bridge's fusion number m counted at its ends on the spheres
-    /// `spheres` (an end's overlaps are all on its own sphere, so the parts of a split
-    /// of the spheres add up to m, exactly). Only the geometry of the bridges with an
-    /// end there is read.
-    pub fn compute_part(
-        &mut self,
-        n_spheres: usize,
-        bridges: &[BridgeGeom],
-        spheres: Range<usize>,
-    ) -> &[u32] {
-        // Counting sort of the 2·n_b ends by sphere (CSR).
-        self.start.clear();
-        self.start.resize(n_spheres + 1, 0);
-        for b in bridges {
-            self.start[b.i as usize + 1] += 1;
-            self.start[b.j as usize + 1] += 1;
-        }
-        for s in 0..n_spheres {
-            self.start[s + 1] += self.start[s];
-        }
+impl SphereEnds {
+    /// Start a new sphere.
+    pub fn clear(&mut self) {
         self.ends.clear();
-        self.ends
-            .resize(2 * bridges.len(), End::placed(u32::MAX, DVec3::ZERO, 0.0));
-        self.slots.clear();
-        self.slots.resize(bridges.len(), [0; 2]);
-        self.fill.clear();
-        self.fill.extend_from_slice(&self.start[..n_spheres]);
-        for (k, b) in bridges.iter().enumerate() {
-            for (e, (s, dir, delta)) in [(b.i, b.normal, b.delta_i), (b.j, -b.normal, b.delta_j)]
-                .into_iter()
-                .enumerate()
-            {
-                let slot = &mut self.fill[s as usize];
-                self.ends[*slot as usize] = End::placed(k as u32, dir, delta);
-                self.slots[k][e] = *slot;
-                *slot += 1;
+    }
+
+    /// Add the end of bridge `bridge` on the sphere: its unit direction from the
+    /// sphere's centre and its filling angle there (rad).
+    pub fn push(&mut self, bridge: u32, dir: DVec3, delta: f64) {
+        self.ends.push(End::new(bridge, dir, delta));
+    }
+
+    /// Each end's bridge and number of overlaps with the other bridges' ends on the
+    /// sphere, in the order pushed (each pair of ends tested once: the test is
+    /// symmetric to the bit).
+    pub fn count(&mut self) -> impl Iterator<Item = (u32, u32)> + '_ {
+        let ends = &mut self.ends;
+        for a in 0..ends.len() {
+            for b in a + 1..ends.len() {
+                if ends[a].bridge != ends[b].bridge && ends[a].overlaps(&ends[b]) {
+                    ends[a].fused += 1;
+                    ends[b].fused += 1;
+                }
             }
         }
-        // In parallel over the spheres' fixed chunks (a chunk's ends are one run of
-        // `ends`; the placing above is serial): the trigonometry of the ends, then the
-        // overlaps of each with the other bridges' ends on its sphere, each pair of ends
-        // tested once (the test is symmetric to the bit).
-        let start = &self.start;
-        let chunks = fixed_bounds(n_spheres);
-        let bounds: Vec<u32> = chunks.iter().map(|&s| start[s as usize]).collect();
-        split_at_bounds(&mut self.ends, &bounds)
-            .into_par_iter()
-            .enumerate()
-            .for_each(|(c, ends)| {
-                // The chunk's spheres among `spheres`, and their ends.
-                let lo = (chunks[c] as usize).max(spheres.start);
-                let hi = (chunks[c + 1] as usize).min(spheres.end);
-                if lo >= hi {
-                    return;
-                }
-                let first = bounds[c] as usize;
-                ends[start[lo] as usize - first..start[hi] as usize - first]
-                    .iter_mut()
-                    .for_each(End::complete);
-                for s in lo..hi {
-                    let on = start[s] as usize - first..start[s + 1] as usize - first;
-                    for a in on.clone() {
-                        for b in a + 1..on.end {
-                            if ends[a].bridge != ends[b].bridge && ends[a].overlaps(&ends[b]) {
-                                ends[a].fused += 1;
-                                ends[b].fused += 1;
-                            }
-                        }
-                    }
-                }
-            });
-        let ends = &self.ends;
-        self.fusion.clear();
-        self.fusion.extend(
-            self.slots
-                .iter()
-                .map(|sl| ends[sl[0] as usize].fused + ends[sl[1] as usize].fused),
-        );
-        &self.fusion
+        ends.iter().map(|e| (e.bridge, e.fused))
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use std::ops::Range;
+
     use super::*;
+
+    /// The part of each bridge's m counted at its ends on the spheres `spheres` (all of
+    /// them: m), sphere by sphere as `Capillary` counts them.
+    fn counted(bridges: &[BridgeGeom], spheres: Range<usize>) -> Vec<u32> {
+        let mut m = vec![0; bridges.len()];
+        let mut on = SphereEnds::default();
+        for s in spheres {
+            on.clear();
+            for (k, b) in bridges.iter().enumerate() {
+                if b.i as usize == s {
+                    on.push(k as u32, b.normal, b.delta_i);
+                }
+                if b.j as usize == s {
+                    on.push(k as u32, -b.normal, b.delta_j);
+                }
+            }
+            for (k, f) in on.count() {
+                m[k as usize] += f;
+            }
+        }
+        m
+    }
 
     /// Bridges of a periodic simple-cubic lattice of n³ spheres, all with filling angle δ.
     fn simple_cubic(n: u32, delta: f64) -> (usize, Vec<BridgeGeom>) {
@@ -247,11 +185,10 @@ mod tests {
 
     #[test]
     fn simple_cubic_fuses_above_45_degrees() {
-        let mut ws = FusionWorkspace::new();
         let (n, below) = simple_cubic(3, 44.9f64.to_radians());
-        assert!(ws.compute(n, &below).iter().all(|&m| m == 0));
+        assert!(counted(&below, 0..n).iter().all(|&m| m == 0));
         let (n, above) = simple_cubic(3, 45.1f64.to_radians());
-        let m = ws.compute(n, &above).to_vec();
+        let m = counted(&above, 0..n);
         // Each bridge meets the 4 bridges at 90° on each of its two spheres: m = 8.
         assert_eq!(m.len(), 81);
         assert!(m.iter().all(|&m| m == 8), "{m:?}");
@@ -259,14 +196,13 @@ mod tests {
 
     #[test]
     fn counts_hold_across_sphere_chunks() {
-        // 11³ = 1331 spheres: two parallel chunks, ends counted on both sides of the
-        // boundary; the analytic m of the simple-cubic lattice everywhere.
-        let mut ws = FusionWorkspace::new();
+        // 11³ = 1331 spheres, more than a chunk of the recount: the analytic m of the
+        // simple-cubic lattice everywhere.
         let (n, below) = simple_cubic(11, 44.9f64.to_radians());
         assert!(n > crate::par::CHUNK);
-        assert!(ws.compute(n, &below).iter().all(|&m| m == 0));
+        assert!(counted(&below, 0..n).iter().all(|&m| m == 0));
         let (n, above) = simple_cubic(11, 45.1f64.to_radians());
-        let m = ws.compute(n, &above);
+        let m = counted(&above, 0..n);
         assert_eq!(m.len(), 3 * 1331);
         assert!(m.iter().all(|&m| m == 8));
     }
@@ -276,7 +212,6 @@ mod tests {
         // Spheres split where no chunk is cut and where one is: the parts of the three
         // ranges add up to the analytic m = 8, and a bridge with no end in a range gets
         // nothing from it, whatever its geometry (here made meaningless).
-        let mut ws = FusionWorkspace::new();
         let (n, above) = simple_cubic(11, 45.1f64.to_radians());
         for cuts in [[0, 1024, 1024], [0, 700, 1100]] {
             let mut total = vec![0; above.len()];
@@ -288,8 +223,8 @@ mod tests {
                         (b.delta_i, b.delta_j, b.normal) = (f64::NAN, f64::NAN, DVec3::ZERO);
                     }
                 }
-                let m = ws.compute_part(n, &bridges, part.clone());
-                for (b, (t, &m)) in above.iter().zip(total.iter_mut().zip(m)) {
+                let m = counted(&bridges, part.clone());
+                for (b, (t, m)) in above.iter().zip(total.iter_mut().zip(m)) {
                     let ends = [b.i, b.j]
                         .iter()
                         .filter(|&&s| part.contains(&(s as usize)))
@@ -323,9 +258,8 @@ mod tests {
                 },
             ]
         };
-        let mut ws = FusionWorkspace::new();
-        assert_eq!(ws.compute(3, &mk(89f64.to_radians())), &[0, 0]);
-        assert_eq!(ws.compute(3, &mk(91f64.to_radians())), &[1, 1]);
+        assert_eq!(counted(&mk(89f64.to_radians()), 0..3), &[0, 0]);
+        assert_eq!(counted(&mk(91f64.to_radians()), 0..3), &[1, 1]);
     }
 
     #[test]
@@ -351,13 +285,12 @@ mod tests {
                 },
             ]
         };
-        let mut ws = FusionWorkspace::new();
         assert_eq!(
-            ws.compute(3, &b(50f64.to_radians(), 80f64.to_radians())),
+            counted(&b(50f64.to_radians(), 80f64.to_radians()), 0..3),
             &[0, 0]
         );
         assert_eq!(
-            ws.compute(3, &b(56f64.to_radians(), 1f64.to_radians())),
+            counted(&b(56f64.to_radians(), 1f64.to_radians()), 0..3),
             &[1, 1]
         );
     }
