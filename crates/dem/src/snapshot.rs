@@ -16,7 +16,7 @@
 //! loads) and the pair and stress sums (by the next step or `update_interactions`), the
 //! neighbour adjacency (a function of the pair list), the per-pair capillary table
 //! caches (refilled with the same values), the contact law (a function of the
-//! material), the timers and the fusion workspace (scratch). The bridge table is not
+//! material), the timers and the fusion recount's list of bridges (scratch). The bridge table is not
 //! stored either: the caller gives it back to [`Simulation::restore`].
 
 use std::sync::Arc;
