@@ -43,7 +43,7 @@ use crate::neighbours::{Adjacency, Pairs};
 use crate::par::{fixed_bounds, split_at_bounds, split_window};
 use crate::stress::{PairSums, SymmetricSums};
 use cache::{EMPTY, NO_TABLE, PairCache, PairTable, lerp, locate};
-use fusion::{FusionRule, SphereEnds, overlaps};
+use fusion::{FusionRule, SphereEnds};
 
 /// Capillary parameters of a simulation. Its `suction` is the one owner of the suction
 /// inside the engine: [`Simulation::set_suction`](crate::Simulation::set_suction)
@@ -546,52 +546,67 @@ impl Capillary {
 
     /// Count the fusion numbers that the bridges `formed` this step can change: their
     /// own and those of every bridge with an end on one of their spheres (m counts
-    /// overlaps on a bridge's two spheres only, §3). Each is counted from the current
-    /// geometry exactly as [`Capillary::count_fusion`] counts it; the other bridges
-    /// keep their m until the next full recount. Shared over ranks, each counts the
-    /// ends on its spheres and the counts are added (integers: the same numbers).
+    /// overlaps on a bridge's two spheres only, §3), on their spheres exactly as
+    /// [`Capillary::count_fusion`] counts every bridge; the other bridges keep their m
+    /// until the next full recount. Shared over ranks, each counts the ends on its
+    /// spheres and the counts are added (integers: the same numbers).
     fn count_fusion_near(
         &mut self,
         formed: &[u32],
         (radius, pairs): (&[f64], &Pairs),
-        (normal, dist, slots): (&[DVec3], &[f64], Slots),
+        geometry: (&[DVec3], &[f64], Slots),
         (adjacency, shared): (&Adjacency, Option<SharedCount>),
     ) {
-        let ends_on = |s: u32| bridges_on(s, pairs, adjacency);
         let near = bridges_on_spheres_of(formed, pairs, adjacency);
-        let here = |s: u32| {
+        let here = |s: &u32| {
             shared
                 .as_ref()
-                .is_none_or(|c| c.spheres.contains(&(s as usize)))
+                .is_none_or(|c| c.spheres.contains(&(*s as usize)))
         };
-        // Direction from the sphere and filling angle of pair p's end on side i or j.
-        let end = |p: u32, on_i: bool| {
-            let e = slots.at(p as usize);
-            let (_, delta_i, delta_j) = self.evaluate(p as usize, dist[e], radius, pairs);
-            let n = normal[e];
-            if on_i { (n, delta_i) } else { (-n, delta_j) }
-        };
-        let mut counts: Vec<u32> = near
-            .iter()
-            .map(|&p| {
-                [(pairs.i[p as usize], true), (pairs.j[p as usize], false)]
-                    .into_iter()
-                    .filter(|&(s, _)| here(s))
-                    .map(|(s, on_i)| {
-                        let me = end(p, on_i);
-                        ends_on(s)
-                            .filter(|&(q, q_on_i)| q != p && overlaps(me, end(q, q_on_i)))
-                            .count() as u32
-                    })
-                    .sum()
-            })
-            .collect();
+        let spheres: Vec<u32> = ends_of(&near, pairs).into_iter().filter(here).collect();
+        let sphere = |k: usize| spheres[k] as usize;
+        let on: (usize, &(dyn Fn(usize) -> usize + Sync)) = (spheres.len(), &sphere);
+        let mut counts = self.count_ends(on, &near, (radius, pairs), geometry, adjacency);
         if let Some(c) = &shared {
             (c.sum)(&mut counts);
         }
         for (&p, m) in near.iter().zip(counts) {
             self.set_fusion(p, m);
         }
+    }
+
+    /// The overlaps of the bridge ends on each of `n` spheres (`sphere(k)`, in parallel
+    /// over chunks of them), found through `adjacency`, added up for each bridge of
+    /// `bridges` (ascending; the other bridges' ends are counted against, not for).
+    fn count_ends(
+        &self,
+        (n, sphere): (usize, &(dyn Fn(usize) -> usize + Sync)),
+        bridges: &[u32],
+        (radius, pairs): (&[f64], &Pairs),
+        (normal, dist, slots): (&[DVec3], &[f64], Slots),
+        adjacency: &Adjacency,
+    ) -> Vec<u32> {
+        let counts: Vec<AtomicU32> = (0..bridges.len()).map(|_| AtomicU32::new(0)).collect();
+        fixed_bounds(n).par_windows(2).for_each(|w| {
+            let mut on = SphereEnds::default();
+            for s in (w[0] as usize..w[1] as usize).map(sphere) {
+                on.clear();
+                for (p, on_i) in bridges_on(s as u32, pairs, adjacency) {
+                    let e = slots.at(p as usize);
+                    let (_, delta_i, delta_j) = self.evaluate(p as usize, dist[e], radius, pairs);
+                    match on_i {
+                        true => on.push(p, normal[e], delta_i),
+                        false => on.push(p, -normal[e], delta_j),
+                    }
+                }
+                for (p, fused) in on.count().filter(|&(_, f)| f > 0) {
+                    if let Ok(k) = bridges.binary_search(&p) {
+                        counts[k].fetch_add(fused, Ordering::Relaxed);
+                    }
+                }
+            }
+        });
+        counts.into_iter().map(AtomicU32::into_inner).collect()
     }
 
     /// Set pair `p`'s fusion number `m` and its force factor, when it is kept here.
@@ -610,56 +625,36 @@ impl Capillary {
         ends_of(&bridges_on_spheres_of(formed, pairs, adjacency), pairs)
     }
 
-    /// Recount the fusion number of every bridge: sphere by sphere (in parallel over
-    /// chunks of spheres), the overlaps of the bridge ends on it (found through
-    /// `adjacency`), each end's count added to its bridge's. Shared over ranks, each
-    /// counts the ends on its own spheres and the integer parts are added.
+    /// Recount the fusion number of every bridge, sphere by sphere
+    /// ([`Capillary::count_ends`]). Shared over ranks, each counts the ends on its own
+    /// spheres and the integer parts are added.
     fn count_fusion(
         &mut self,
         (radius, pairs): (&[f64], &Pairs),
-        (normal, dist, slots): (&[DVec3], &[f64], Slots),
+        geometry: (&[DVec3], &[f64], Slots),
         (adjacency, shared): (&Adjacency, Option<SharedCount>),
     ) {
         let spheres = shared
             .as_ref()
             .map_or(0..radius.len(), |s| s.spheres.clone());
-        self.geom_pairs.clear();
-        self.geom_pairs.par_extend(
+        let mut bridges = std::mem::take(&mut self.geom_pairs);
+        bridges.clear();
+        bridges.par_extend(
             (0..pairs.len() as u32)
                 .into_par_iter()
                 .filter(|&p| pairs.bridge[p as usize]),
         );
-        let bridges = &self.geom_pairs;
-        let counts: Vec<AtomicU32> = (0..bridges.len()).map(|_| AtomicU32::new(0)).collect();
-        let bounds = fixed_bounds(spheres.len());
-        bounds.par_windows(2).for_each(|w| {
-            let mut on = SphereEnds::default();
-            for s in spheres.start + w[0] as usize..spheres.start + w[1] as usize {
-                on.clear();
-                for (p, on_i) in bridges_on(s as u32, pairs, adjacency) {
-                    let e = slots.at(p as usize);
-                    let (_, delta_i, delta_j) = self.evaluate(p as usize, dist[e], radius, pairs);
-                    match on_i {
-                        true => on.push(p, normal[e], delta_i),
-                        false => on.push(p, -normal[e], delta_j),
-                    }
-                }
-                for (p, fused) in on.count().filter(|&(_, f)| f > 0) {
-                    let k = bridges.binary_search(&p).expect("a bridge counted");
-                    counts[k].fetch_add(fused, Ordering::Relaxed);
-                }
-            }
-        });
-        let mut counted: Vec<u32> = counts.into_iter().map(AtomicU32::into_inner).collect();
+        let sphere = |k: usize| spheres.start + k;
+        let on: (usize, &(dyn Fn(usize) -> usize + Sync)) = (spheres.len(), &sphere);
+        let mut counted = self.count_ends(on, &bridges, (radius, pairs), geometry, adjacency);
         if let Some(s) = &shared {
             // Every rank's parts, bridge by bridge in `geom_pairs` order, added.
             (s.sum)(&mut counted);
         }
-        let geom_pairs = std::mem::take(&mut self.geom_pairs);
-        for (&p, &m) in geom_pairs.iter().zip(&counted) {
+        for (&p, &m) in bridges.iter().zip(&counted) {
             self.set_fusion(p, m);
         }
-        self.geom_pairs = geom_pairs;
+        self.geom_pairs = bridges;
         self.recount = false;
     }
 }

@@ -250,11 +250,11 @@ fn pair_parts(bounds: &[u32], size: usize) -> Vec<Range<usize>> {
     (0..size).map(|r| rank_pairs(bounds, r, size)).collect()
 }
 
-/// Give every rank every rank's `pairs` part of `data`, `width` f64 per pair, in place
-/// ([`Comm::all_gather_parts`]), counted in [`traffic`].
-fn share_parts(comm: &dyn Comm, data: &mut [f64], pairs: &[Range<usize>], width: usize) {
+/// Give every rank every rank's `items` part (pairs or spheres) of `data`, `width` f64
+/// per item, in place ([`Comm::all_gather_parts`]), counted in [`traffic`].
+fn share_parts(comm: &dyn Comm, data: &mut [f64], items: &[Range<usize>], width: usize) {
     let t = Instant::now();
-    let parts: Vec<Range<usize>> = pairs
+    let parts: Vec<Range<usize>> = items
         .iter()
         .map(|p| p.start * width..p.end * width)
         .collect();
@@ -299,7 +299,8 @@ pub(crate) fn share_pass(
 /// each rank's own pairs' travel, one all-gather), counted in [`traffic`]: what
 /// contact records read, or a sample going on alone.
 pub(crate) fn gather_loads(comm: &dyn Comm, own: &Ownership, load: &[PairLoad]) -> Vec<PairLoad> {
-    gather_own(comm, own, load, load_f64s, 6)
+    let mine = own.own_pairs(comm, load);
+    gather_whole(comm, &own.pairs, (mine, PairLoad::default()), load_f64s, 6)
 }
 
 /// Every pair's normal and distance, in order, from those this rank keeps (as
@@ -309,24 +310,25 @@ pub(crate) fn gather_geometry(
     own: &Ownership,
     (normal, dist): (&[DVec3], &[f64]),
 ) -> (Vec<DVec3>, Vec<f64>) {
-    let normal = gather_own(comm, own, normal, vec3_f64s, 3);
-    (normal, gather_own(comm, own, dist, |v| v, 1))
+    let normal = (own.own_pairs(comm, normal), DVec3::ZERO);
+    let dist = (own.own_pairs(comm, dist), 0.0);
+    let normal = gather_whole(comm, &own.pairs, normal, vec3_f64s, 3);
+    (normal, gather_whole(comm, &own.pairs, dist, |v| v, 1))
 }
 
-/// Every pair's entry of a per-pair array `kept` in [`Ownership`]'s layout, `width`
-/// f64 each (`f64s`), in pair order: each rank's own pairs' travel, one all-gather.
-fn gather_own<T: Copy + Default>(
+/// Every item's value (a pair's or a sphere's) in order, from this rank's `mine` (its
+/// part of `items`, each rank's; `empty` until filled), `width` f64 each (`f64s`): each
+/// rank's part travels, one all-gather, counted in [`traffic`].
+fn gather_whole<T: Copy>(
     comm: &dyn Comm,
-    own: &Ownership,
-    kept: &[T],
+    items: &[Range<usize>],
+    (mine, empty): (&[T], T),
     f64s: AsF64s<T>,
     width: usize,
 ) -> Vec<T> {
-    let mine = &own.pairs[comm.rank()];
-    let mut every = vec![T::default(); own.pairs.last().map_or(0, |r| r.end)];
-    let from = own.loads.start;
-    every[mine.clone()].copy_from_slice(&kept[mine.start - from..mine.end - from]);
-    share_parts(comm, f64s(&mut every), &own.pairs, width);
+    let mut every = vec![empty; items.last().map_or(0, |r| r.end)];
+    every[items[comm.rank()].clone()].copy_from_slice(mine);
+    share_parts(comm, f64s(&mut every), items, width);
     every
 }
 
@@ -406,9 +408,6 @@ pub(crate) fn carry_fusion(
     origin: &[u32],
     bounds: &[u32],
 ) -> (Vec<u32>, Vec<f64>) {
-    fn flat(v: &mut [[f64; 2]]) -> &mut [f64] {
-        v.as_flattened_mut()
-    }
     // Every rank's window: who holds which old pairs' values.
     let t0 = Instant::now();
     let mine = [window.start as u64, window.end as u64]
@@ -420,16 +419,36 @@ pub(crate) fn carry_fusion(
         .collect();
     let t1 = Instant::now();
     count(mine.len(), (t0, t0, t1, t1));
-    let mut old: Vec<[f64; 2]> = (fusion.iter().zip(factor))
+    let mut old = fused(fusion, factor);
+    let old = (&mut old[..], UNFUSED);
+    let (new, _) = carry(comm, (old, fused_f64s, 2), &held, origin, bounds);
+    unfused(&new)
+}
+
+/// A pair's fusion number and force factor as two f64 (exact for any u32), to travel.
+type Fused = [f64; 2];
+
+/// A new pair's: m = 0, factor 1.
+const UNFUSED: Fused = [0.0, 1.0];
+
+/// Fusion numbers and force factors side by side, to travel.
+fn fused(fusion: &[u32], factor: &[f64]) -> Vec<Fused> {
+    (fusion.iter().zip(factor))
         .map(|(&m, &f)| [f64::from(m), f])
-        .collect();
-    // A new pair: m = 0, factor 1.
-    let old = (&mut old[..], [0.0, 1.0]);
-    let (new, _) = carry(comm, (old, flat, 2), &held, origin, bounds);
+        .collect()
+}
+
+/// [`fused`] read back.
+fn unfused(v: &[Fused]) -> (Vec<u32>, Vec<f64>) {
     (
-        new.iter().map(|&[m, _]| m as u32).collect(),
-        new.iter().map(|&[_, f]| f).collect(),
+        v.iter().map(|&[m, _]| m as u32).collect(),
+        v.iter().map(|&[_, f]| f).collect(),
     )
+}
+
+/// Fused values as their f64, in place.
+fn fused_f64s(v: &mut [Fused]) -> &mut [f64] {
+    v.as_flattened_mut()
 }
 
 /// The values of this rank's pairs of a new list with chunk bounds `bounds`, and those
@@ -507,7 +526,11 @@ fn carry<T: Copy>(
 /// [`owned_chunks`] of the chunk bounds `bounds`), in pair order, counted in
 /// [`traffic`]: a snapshot's.
 pub(crate) fn gather_springs(comm: &dyn Comm, bounds: &[u32], shear: &[DVec3]) -> Vec<DVec3> {
-    gather_parts(comm, bounds, (shear, DVec3::ZERO), vec3_f64s, 3)
+    if bounds.is_empty() {
+        return shear.to_vec();
+    }
+    let parts = pair_parts(bounds, comm.size());
+    gather_whole(comm, &parts, (shear, DVec3::ZERO), vec3_f64s, 3)
 }
 
 /// Every pair's fusion number and force factor, in pair order, from those this rank
@@ -518,39 +541,14 @@ pub(crate) fn gather_fusion(
     bounds: &[u32],
     (fusion, factor, window): (&[u32], &[f64], Range<usize>),
 ) -> (Vec<u32>, Vec<f64>) {
-    fn flat(v: &mut [[f64; 2]]) -> &mut [f64] {
-        v.as_flattened_mut()
-    }
-    let mine = owned_pairs(Some(comm), bounds);
-    let kept = mine.start.saturating_sub(window.start)..mine.end.saturating_sub(window.start);
-    let pairs: Vec<[f64; 2]> = (fusion[kept.clone()].iter().zip(&factor[kept]))
-        .map(|(&m, &f)| [f64::from(m), f])
-        .collect();
-    let every = gather_parts(comm, bounds, (&pairs, [0.0, 1.0]), flat, 2);
-    (
-        every.iter().map(|&[m, _]| m as u32).collect(),
-        every.iter().map(|&[_, f]| f).collect(),
-    )
-}
-
-/// Every pair's value in pair order from this rank's `mine` (its [`owned_chunks`] of
-/// the chunk bounds `bounds`; `empty` until filled), `width` f64 each (`f64s`): each
-/// rank's part travels, one all-gather, counted in [`traffic`].
-fn gather_parts<T: Copy>(
-    comm: &dyn Comm,
-    bounds: &[u32],
-    (mine, empty): (&[T], T),
-    f64s: AsF64s<T>,
-    width: usize,
-) -> Vec<T> {
     if bounds.is_empty() {
-        return mine.to_vec();
+        return (fusion.to_vec(), factor.to_vec());
     }
     let parts = pair_parts(bounds, comm.size());
-    let mut every = vec![empty; parts.last().map_or(0, |r| r.end)];
-    every[parts[comm.rank()].clone()].copy_from_slice(mine);
-    share_parts(comm, f64s(&mut every), &parts, width);
-    every
+    let mine = &parts[comm.rank()];
+    let kept = mine.start - window.start..mine.end - window.start;
+    let mine = fused(&fusion[kept.clone()], &factor[kept]);
+    unfused(&gather_whole(comm, &parts, (&mine, UNFUSED), fused_f64s, 2))
 }
 
 /// Give every rank every rank's pairs of a shared neighbour search (`mine`, this
@@ -765,6 +763,13 @@ impl Ownership {
         (self.loads.len() + self.others.len(), self.loads.start)
     }
 
+    /// The entries of this rank's own pairs ([`owned_chunks`]) in `kept`, a per-pair
+    /// array in [`PairBuffers`]'s layout.
+    fn own_pairs<'a, T>(&self, comm: &dyn Comm, kept: &'a [T]) -> &'a [T] {
+        let mine = &self.pairs[comm.rank()];
+        &kept[mine.start - self.loads.start..mine.end - self.loads.start]
+    }
+
     /// Where the entries of the pairs this rank keeps are ([`PairBuffers`]'s layout).
     pub(crate) fn slots(&self) -> Slots<'_> {
         Slots {
@@ -919,7 +924,7 @@ fn cross_values<T>(
 /// the halo: a neighbour rebuild, `Simulation::complete`.
 pub(crate) fn share_motion(comm: &dyn Comm, own: &mut Ownership, motion: Vec<&mut [DVec3]>) {
     for v in motion {
-        share_spheres(comm, own, v);
+        share_parts(comm, vec3_f64s(v), &own.spheres, 3);
     }
     own.partial = false;
 }
@@ -928,21 +933,7 @@ pub(crate) fn share_motion(comm: &dyn Comm, own: &mut Ownership, motion: Vec<&mu
 /// order: the reference positions of the last neighbour build, for a snapshot or a
 /// sample going on alone.
 pub(crate) fn gather_spheres(comm: &dyn Comm, own: &Ownership, mine: &[DVec3]) -> Vec<DVec3> {
-    let s = &own.spheres[comm.rank()];
-    let mut every = vec![DVec3::ZERO; own.spheres.last().map_or(0, |r| r.end)];
-    every[s.clone()].copy_from_slice(mine);
-    share_spheres(comm, own, &mut every);
-    every
-}
-
-/// Give every rank every rank's spheres' entries of `v` (one per sphere) in place,
-/// counted in [`traffic`].
-fn share_spheres(comm: &dyn Comm, own: &Ownership, v: &mut [DVec3]) {
-    let parts: Vec<Range<usize>> = own.spheres.iter().map(|s| s.start * 3..s.end * 3).collect();
-    let t = Instant::now();
-    comm.all_gather_parts(vec3_f64s(v), &parts);
-    let t2 = Instant::now();
-    count(parts[comm.rank()].len() * 8, (t, t, t2, t2));
+    gather_whole(comm, &own.spheres, (mine, DVec3::ZERO), vec3_f64s, 3)
 }
 
 /// Give each rank the integrated positions, velocities and angular velocities

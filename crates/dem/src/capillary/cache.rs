@@ -7,12 +7,12 @@ use std::ops::Range;
 use rayon::prelude::*;
 
 use super::Capillary;
+use crate::neighbours::Pairs;
 
 /// How a rank of a shared sample carries the fusion numbers and force factors it keeps
 /// (of the old list's pairs, window) to its pairs of a rebuilt list.
 pub(crate) type CarryFusion<'a> =
     dyn Fn((&[u32], &[f64], Range<usize>)) -> (Vec<u32>, Vec<f64>) + 'a;
-use crate::neighbours::Pairs;
 
 /// The per-step part of a pair's cache: rupture gap, force scale, and F* at the two s
 /// nodes bracketing its current gap.

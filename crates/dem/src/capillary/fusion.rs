@@ -7,21 +7,6 @@
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
-/// One bridge as seen by the fusion pass.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct BridgeGeom {
-    /// First sphere.
-    pub i: u32,
-    /// Second sphere.
-    pub j: u32,
-    /// Unit branch vector from the centre of i to the centre of j (minimum image).
-    pub normal: DVec3,
-    /// Filling angle on sphere i (rad).
-    pub delta_i: f64,
-    /// Filling angle on sphere j (rad).
-    pub delta_j: f64,
-}
-
 /// How the fusion number reduces a bridge's force.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -62,13 +47,6 @@ struct End {
     cos: f64,
     sin: f64,
     delta: f64,
-}
-
-/// Whether two bridge ends on one sphere, each given by its unit direction from the
-/// sphere's centre and its filling angle (rad), overlap: the test of
-/// [`SphereEnds::count`], for counting a few bridges without the whole pass.
-pub(crate) fn overlaps(a: (DVec3, f64), b: (DVec3, f64)) -> bool {
-    End::new(0, a.0, a.1).overlaps(&End::new(1, b.0, b.1))
 }
 
 impl End {
@@ -138,6 +116,21 @@ mod tests {
     use std::ops::Range;
 
     use super::*;
+
+    /// One bridge as seen by the fusion pass.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    struct BridgeGeom {
+        /// First sphere.
+        i: u32,
+        /// Second sphere.
+        j: u32,
+        /// Unit branch vector from the centre of i to the centre of j (minimum image).
+        normal: DVec3,
+        /// Filling angle on sphere i (rad).
+        delta_i: f64,
+        /// Filling angle on sphere j (rad).
+        delta_j: f64,
+    }
 
     /// The part of each bridge's m counted at its ends on the spheres `spheres` (all of
     /// them: m), sphere by sphere as `Capillary` counts them.
