@@ -671,37 +671,38 @@ impl Ownership {
         let mut recv = vec![Vec::new(); size];
         let mut halo_out = vec![Vec::new(); size];
         let mut halo_in = vec![Vec::new(); size];
-        for (rank, range) in pairs.iter().enumerate() {
-            for p in range.clone() {
-                let (a, b) = (owner(i[p]), owner(j[p]));
-                if rank == me {
-                    for (q, s) in [(a, i[p]), (b, j[p])] {
-                        if q != me {
-                            if send[q].last() != Some(&(p as u32)) {
-                                send[q].push(p as u32);
-                            }
-                            halo_in[q].push(s);
-                        }
+        // This rank's pairs: what it sends and the halo it reads.
+        for p in pairs[me].clone() {
+            for (q, s) in [(owner(i[p]), i[p]), (owner(j[p]), j[p])] {
+                if q != me {
+                    if send[q].last() != Some(&(p as u32)) {
+                        send[q].push(p as u32);
                     }
-                } else {
-                    if a == me || b == me {
-                        recv[rank].push(p as u32);
-                    }
-                    for (q, s) in [(a, i[p]), (b, j[p])] {
-                        if q == me {
-                            halo_out[rank].push(s);
-                        }
-                    }
+                    halo_in[q].push(s);
                 }
             }
         }
-        for list in halo_out.iter_mut().chain(&mut halo_in) {
+        // The other ranks' pairs on this rank's spheres, found through their rows of
+        // the adjacency (every pair of the others is not read: the build's cost per
+        // rank falls with the rank count): what it receives and the halo it sends.
+        let (first, end) = (spheres[me].start, spheres[me].end);
+        let as_i = (adjacency.as_i_start[first] as usize..adjacency.as_i_start[end] as usize)
+            .map(|p| (p, i[p]));
+        let rows = adjacency.as_j_start[first] as usize..adjacency.as_j_start[end] as usize;
+        let as_j = adjacency.as_j[rows]
+            .iter()
+            .map(|&p| (p as usize, j[p as usize]));
+        for (p, s) in as_i.chain(as_j).filter(|(p, _)| !pairs[me].contains(p)) {
+            let rank = pairs.partition_point(|r| r.end <= p);
+            recv[rank].push(p as u32);
+            halo_out[rank].push(s);
+        }
+        for list in (halo_out.iter_mut().chain(&mut halo_in)).chain(&mut recv) {
             list.sort_unstable();
             list.dedup();
         }
         // The loads kept here: from the first pair of the first own sphere as i to the
         // end of the own pairs, then the own spheres' pairs as j before that.
-        let (first, end) = (spheres[me].start, spheres[me].end);
         let start = if first < n {
             adjacency.as_i_start[first] as usize
         } else {
