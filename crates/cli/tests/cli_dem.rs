@@ -36,6 +36,11 @@ fn pack_then_bench() {
     let n = v["porosity"].as_f64().unwrap();
     assert!((0.3..0.45).contains(&n), "{n}");
     assert!(v["coordination_number"].as_f64().unwrap() > 4.0);
+    // A compaction rebuilds its list: the pair searches are a part of the neighbour stage.
+    assert!(v["rebuilds"].as_u64().unwrap() >= 1, "{v}");
+    let search = v["neighbour_search_seconds"].as_f64().unwrap();
+    let neighbours = v["stage_seconds"]["neighbours"].as_f64().unwrap();
+    assert!(search > 0.0 && search <= neighbours, "{v}");
     let text = std::fs::read_to_string(&file).unwrap();
     let packing = dem::Packing::read_yade_text(&text).unwrap();
     assert_eq!(packing.len(), 300);

@@ -104,6 +104,35 @@ fn the_default_experiment_runs_and_reports_its_fit() {
     assert!((ke / z - 1.0).abs() < 0.05, "Ke = {ke}, Z = {z}");
     // The wet end is fused and the F/(1+m) residual small against the plateau.
     assert!(col(wet, "suction_stress_kpa") < 0.3 * sigma, "{wet}");
+    // Where the stepping time went: every state's steps and the preparation's, the
+    // pair searches a part of the neighbour stage, the stages within the wall time.
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(dir.path().join("sscc-out/summary.json")).unwrap(),
+    )
+    .unwrap();
+    let stages = &summary["stages"];
+    let seconds = |k: &str| stages[k].as_f64().unwrap();
+    let state_steps: f64 = rows.iter().map(|r| col(r, "steps")).sum();
+    let steps = stages["steps"].as_u64().unwrap() as f64;
+    assert!(
+        steps > state_steps,
+        "{stages} against {state_steps} state steps"
+    );
+    assert!(stages["rebuilds"].as_u64().unwrap() >= 1, "{stages}");
+    let search = seconds("neighbour_search_seconds");
+    assert!(
+        search > 0.0 && search <= seconds("neighbours_seconds"),
+        "{stages}"
+    );
+    let total: f64 = ["neighbours", "contact", "capillary", "cell", "integration"]
+        .iter()
+        .map(|k| seconds(&format!("{k}_seconds")))
+        .sum();
+    assert!(
+        total > 0.0 && total <= summary["wall_seconds"].as_f64().unwrap(),
+        "{stages}"
+    );
+    assert!(out.contains(" neighbour builds, "), "{out}");
 }
 
 /// A frozen lattice experiment: fast, deterministic, every output switchable.

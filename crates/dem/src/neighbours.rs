@@ -23,6 +23,7 @@
 //! list is asked for, and a trimmed one is rebuilt first ([`Neighbours::needs_rebuild`]).
 
 use std::ops::Range;
+use std::time::{Duration, Instant};
 
 use glam::{DVec3, IVec3};
 use rayon::prelude::*;
@@ -145,6 +146,8 @@ fn group_by(groups: usize, len: usize, key: impl Fn(usize) -> usize) -> (Vec<u32
 pub(crate) struct Rebuild {
     /// The spheres' renumbering (new index → old index), when they were re-sorted.
     pub(crate) order: Option<Vec<u32>>,
+    /// Wall time of the pair search (with its exchange on a shared sample).
+    pub(crate) search: Duration,
 }
 
 /// Verlet-list bookkeeping: skin, extra range, reference configuration of the last
@@ -321,6 +324,7 @@ impl Neighbours {
         });
         let estimate = pairs.len() + pairs.len() / 16;
         let all = 0..n.div_ceil(CHUNK);
+        let searching = Instant::now();
         let mut fresh = match &shared {
             Some(SharedSearch {
                 rank, size, gather, ..
@@ -332,6 +336,7 @@ impl Neighbours {
             }
             None => self.search(state, cell, estimate, trim, all),
         };
+        let search = searching.elapsed();
         let mut origin = match_old(n, pairs, &fresh);
         let chunk_start = trim.then(|| drop_far_unbridged(&mut fresh, &mut origin, &pairs.bridge));
         let old = OldSprings {
@@ -357,7 +362,7 @@ impl Neighbours {
         self.stale = false;
         self.trimmed = trim;
         self.rebuilds += 1;
-        Rebuild { order }
+        Rebuild { order, search }
     }
 
     /// All pairs (i < j, shift) within their cutoff of the spheres i of the chunks

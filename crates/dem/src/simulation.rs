@@ -404,6 +404,7 @@ impl Simulation {
                 },
             );
             self.timers.rebuilds += 1;
+            self.timers.add_search(rebuilt.search);
             if let Some(perm) = &rebuilt.order {
                 order::permute(&mut self.ids, perm);
             }

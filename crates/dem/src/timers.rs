@@ -49,6 +49,8 @@ impl Stage {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Timers {
     time: [Duration; 5],
+    /// The pair searches' part of the neighbour stage.
+    search: Duration,
     enabled: bool,
     /// Steps run.
     pub steps: u64,
@@ -60,6 +62,7 @@ impl Default for Timers {
     fn default() -> Self {
         Timers {
             time: [Duration::ZERO; 5],
+            search: Duration::ZERO,
             enabled: true,
             steps: 0,
             rebuilds: 0,
@@ -82,6 +85,19 @@ impl Timers {
     /// Total time of one stage.
     pub fn get(&self, stage: Stage) -> Duration {
         self.time[stage as usize]
+    }
+
+    /// The part of the neighbour stage spent searching pairs (shared over the ranks of a
+    /// shared sample; the rest of a rebuild runs on every rank on the whole sample).
+    pub fn search(&self) -> Duration {
+        self.search
+    }
+
+    /// Add a pair search's time (part of the neighbour stage's).
+    pub(crate) fn add_search(&mut self, time: Duration) {
+        if self.enabled {
+            self.search += time;
+        }
     }
 
     /// Total over all stages.

@@ -114,6 +114,7 @@ impl PackSpec {
                 .iter()
                 .map(|&s| (s.name().to_string(), json!(sim.timers().get(s).as_secs_f64())))
                 .collect::<serde_json::Map<_, _>>(),
+            "neighbour_search_seconds": sim.timers().search().as_secs_f64(),
             "wall_seconds": wall_seconds,
             "out": out.display().to_string(),
             "psd": curve.iter().map(|p| json!({

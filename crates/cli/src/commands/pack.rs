@@ -217,6 +217,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         println!("{out}");
     } else {
         println!("{}", sscc::pack::summary_line(&packed));
+        let stages = sscc::output::stages::StageTimes::of(packed.sim.timers());
+        println!("{}", stages.line());
         println!("wrote {}", args.out.display());
     }
     Ok(())

@@ -124,6 +124,7 @@ pub fn report(command: &str, outcome: &RunOutcome, cfg: &Config) {
         outcome.states.len(),
         outcome.wall_seconds
     ));
+    console::result(&outcome.stages.line());
     let ranks = dem::dist::sample_ranks();
     if ranks > 1 {
         // What sharing the sample cost (summary.json → exchange).

@@ -7,6 +7,7 @@ use super::{Branch, Experiment, Observer, SaturatedReference, StateMeasurement, 
 use crate::config::{Config, Formation};
 use crate::output::folder::write_json;
 use crate::output::grading::{Grading, GradingRecord};
+use crate::output::stages::StageTimes;
 use crate::output::vtk::{
     BridgeSegment, PvdSeries, StateStamp, write_bridges, write_cell, write_particles,
 };
@@ -66,6 +67,8 @@ struct Summary<'a> {
     fit_hyperbolic: Option<&'a HyperbolicFit>,
     /// What rank 0 exchanged with the other ranks so far (null in one process).
     exchange: Option<Exchange>,
+    /// The stepping time by stage so far (rank 0's on ranks), packing included.
+    stages: StageTimes,
     states: &'a [StateMeasurement],
 }
 
@@ -113,6 +116,8 @@ pub struct RunOutcome {
     pub out: PathBuf,
     /// Wall time (s).
     pub wall_seconds: f64,
+    /// The stepping time by stage (this process's, packing included).
+    pub stages: StageTimes,
 }
 
 /// Set the worker thread count (0: all cores; at most the cores,
@@ -410,7 +415,12 @@ fn drive(
         planned: exp.path().len(),
         start,
     };
-    summary.write(writer.rows(), exp.reference(), None)?;
+    summary.write(
+        writer.rows(),
+        exp.reference(),
+        None,
+        StageTimes::of(exp.simulation().timers()),
+    )?;
     let result = (|| -> Result<()> {
         while let Some(state) = exp.next_state(obs)? {
             let row = state.measurement;
@@ -424,7 +434,12 @@ fn drive(
                 add_snapshots(k)?;
             }
             writer.push(row)?;
-            summary.write(writer.rows(), exp.reference(), None)?;
+            summary.write(
+                writer.rows(),
+                exp.reference(),
+                None,
+                StageTimes::of(exp.simulation().timers()),
+            )?;
             if cfg.output.checkpoint {
                 checkpoint::write(out, &canonical, &exp, writer.rows())?;
             }
@@ -432,7 +447,12 @@ fn drive(
         Ok(())
     })();
     let fit = fit_hyperbolic(writer.rows(), Weighting::Unweighted);
-    summary.write(writer.rows(), exp.reference(), fit.as_ref())?;
+    summary.write(
+        writer.rows(),
+        exp.reference(),
+        fit.as_ref(),
+        StageTimes::of(exp.simulation().timers()),
+    )?;
     result?;
     Ok(RunOutcome {
         states: writer.rows().to_vec(),
@@ -440,6 +460,7 @@ fn drive(
         fit,
         out: out.to_path_buf(),
         wall_seconds: start.elapsed().as_secs_f64(),
+        stages: StageTimes::of(exp.simulation().timers()),
     })
 }
 
@@ -461,6 +482,7 @@ impl SummaryWriter<'_> {
         states: &[StateMeasurement],
         reference: Option<&SaturatedReference>,
         fit: Option<&HyperbolicFit>,
+        stages: StageTimes,
     ) -> Result<()> {
         let summary = Summary {
             run: self.run,
@@ -475,6 +497,7 @@ impl SummaryWriter<'_> {
             water_reference: reference,
             fit_hyperbolic: fit,
             exchange: Exchange::now(),
+            stages,
             states,
         };
         write_json(&self.path, &summary)
