@@ -415,12 +415,7 @@ fn drive(
         planned: exp.path().len(),
         start,
     };
-    summary.write(
-        writer.rows(),
-        exp.reference(),
-        None,
-        StageTimes::of(exp.simulation().timers()),
-    )?;
+    summary.write(writer.rows(), &exp, None)?;
     let result = (|| -> Result<()> {
         while let Some(state) = exp.next_state(obs)? {
             let row = state.measurement;
@@ -434,12 +429,7 @@ fn drive(
                 add_snapshots(k)?;
             }
             writer.push(row)?;
-            summary.write(
-                writer.rows(),
-                exp.reference(),
-                None,
-                StageTimes::of(exp.simulation().timers()),
-            )?;
+            summary.write(writer.rows(), &exp, None)?;
             if cfg.output.checkpoint {
                 checkpoint::write(out, &canonical, &exp, writer.rows())?;
             }
@@ -447,12 +437,7 @@ fn drive(
         Ok(())
     })();
     let fit = fit_hyperbolic(writer.rows(), Weighting::Unweighted);
-    summary.write(
-        writer.rows(),
-        exp.reference(),
-        fit.as_ref(),
-        StageTimes::of(exp.simulation().timers()),
-    )?;
+    summary.write(writer.rows(), &exp, fit.as_ref())?;
     result?;
     Ok(RunOutcome {
         states: writer.rows().to_vec(),
@@ -480,9 +465,8 @@ impl SummaryWriter<'_> {
     fn write(
         &self,
         states: &[StateMeasurement],
-        reference: Option<&SaturatedReference>,
+        exp: &Experiment,
         fit: Option<&HyperbolicFit>,
-        stages: StageTimes,
     ) -> Result<()> {
         let summary = Summary {
             run: self.run,
@@ -494,10 +478,10 @@ impl SummaryWriter<'_> {
             wall_seconds: self.start.elapsed().as_secs_f64(),
             formation: self.cfg.bridge.formation,
             grading: self.grading,
-            water_reference: reference,
+            water_reference: exp.reference(),
             fit_hyperbolic: fit,
             exchange: Exchange::now(),
-            stages,
+            stages: StageTimes::of(exp.simulation().timers()),
             states,
         };
         write_json(&self.path, &summary)
