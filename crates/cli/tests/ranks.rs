@@ -301,7 +301,25 @@ fn a_triaxial_matrix_and_a_packing_are_the_same_on_one_to_three_ranks() {
     assert_eq!(peaks.len(), 2, "{bench}");
     assert_eq!(peaks[0], bench["resident_peak_bytes"]);
     assert!(peaks.iter().all(|p| p.as_f64().unwrap() > 1e6), "{bench}");
-    assert!(bench["exchange"]["bytes_per_step"].as_f64().unwrap() > 0.0);
+    let exchange = &bench["exchange"];
+    assert!(exchange["bytes_per_step"].as_f64().unwrap() > 0.0);
+    // Each rank's time outside the exchanges, within the timed wall time; the exchange's
+    // time split into its encoding, transfer and decoding.
+    let wall = bench["wall_seconds"].as_f64().unwrap();
+    let busy = exchange["busy_seconds_ranks"].as_array().unwrap();
+    assert_eq!(busy.len(), 2, "{bench}");
+    assert!(
+        busy.iter()
+            .all(|t| (0.0..=wall).contains(&t.as_f64().unwrap())),
+        "{bench}"
+    );
+    let part = |k: &str| exchange[k].as_f64().unwrap();
+    let parts = part("encode_seconds") + part("gather_seconds") + part("decode_seconds");
+    assert!(
+        (parts - part("seconds")).abs() <= 1e-6 * wall + 1e-9,
+        "{bench}"
+    );
+    assert!(part("encode_seconds") > 0.0, "{bench}");
 }
 
 /// `claims.json` without its times (every key naming seconds).

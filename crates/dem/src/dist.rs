@@ -29,7 +29,7 @@
 use std::ops::Range;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, RwLock};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 use glam::DVec3;
 
@@ -492,7 +492,7 @@ fn carry<T: Copy>(
     };
     // Buffers of its own (once per neighbour build; the step's exchanges share theirs).
     let (mut send, mut recv) = (Vec::new(), Vec::new());
-    let t0 = Instant::now();
+    let mut clock = Phases::start();
     let mut sent = 0;
     for k in 1..size {
         let (to, from) = ((me + k) % size, (me + size - k) % size);
@@ -507,7 +507,9 @@ fn carry<T: Copy>(
         let theirs = |o: &u32| !here.contains(&(*o as usize)) && holder(*o) == Some(from);
         let coming = origin[mine.clone()].iter().filter(|o| theirs(o)).count();
         recv.resize(coming * width + 1, 0.0);
+        clock.lap(0);
         comm.send_receive(to, &send, from, &mut recv);
+        clock.lap(1);
         let mut v = recv.chunks_exact(width);
         for (value, o) in values.iter_mut().zip(&origin[mine.clone()]) {
             if theirs(o) {
@@ -516,9 +518,9 @@ fn carry<T: Copy>(
             }
         }
         sent += send.len() * 8;
+        clock.lap(2);
     }
-    let t1 = Instant::now();
-    count(sent, (t0, t0, t1, t1));
+    count_parts(sent, clock.parts);
     (values, mine)
 }
 
@@ -588,13 +590,42 @@ pub(crate) fn sum_counts(comm: &dyn Comm, counts: &mut [u32]) {
 /// Count an exchange of `bytes` from this rank, timed at the start, after encoding,
 /// after the collectives and after decoding, in [`traffic`].
 fn count(bytes: usize, (t0, t1, t2, t3): (Instant, Instant, Instant, Instant)) {
-    let ns = |a: Instant, b: Instant| (b - a).as_nanos() as u64;
+    count_parts(bytes, [t1 - t0, t2 - t1, t3 - t2]);
+}
+
+/// Count an exchange of `bytes` from this rank that took `[encode, transfer, decode]`
+/// (the transfer with the wait for the other ranks), in [`traffic`].
+fn count_parts(bytes: usize, parts: [Duration; 3]) {
+    let ns = |d: Duration| d.as_nanos() as u64;
     SENT.fetch_add(bytes as u64, Ordering::Relaxed);
     EXCHANGES.fetch_add(1, Ordering::Relaxed);
-    NANOS.fetch_add(ns(t0, t3), Ordering::Relaxed);
-    ENCODE.fetch_add(ns(t0, t1), Ordering::Relaxed);
-    GATHER.fetch_add(ns(t1, t2), Ordering::Relaxed);
-    DECODE.fetch_add(ns(t2, t3), Ordering::Relaxed);
+    NANOS.fetch_add(parts.iter().copied().map(ns).sum(), Ordering::Relaxed);
+    ENCODE.fetch_add(ns(parts[0]), Ordering::Relaxed);
+    GATHER.fetch_add(ns(parts[1]), Ordering::Relaxed);
+    DECODE.fetch_add(ns(parts[2]), Ordering::Relaxed);
+}
+
+/// The encode, transfer and decode times of a round of point-to-point messages,
+/// added message by message ([`count_parts`]).
+struct Phases {
+    last: Instant,
+    parts: [Duration; 3],
+}
+
+impl Phases {
+    fn start() -> Phases {
+        Phases {
+            last: Instant::now(),
+            parts: [Duration::ZERO; 3],
+        }
+    }
+
+    /// Add the time since the last call to phase `k` (0 encode, 1 transfer, 2 decode).
+    fn lap(&mut self, k: usize) {
+        let now = Instant::now();
+        self.parts[k] += now - self.last;
+        self.last = now;
+    }
 }
 
 /// Who advances which spheres in a sample shared over ranks, and which pair loads
@@ -873,7 +904,7 @@ fn cross_values<T>(
     let mut scratch = SCRATCH.lock().unwrap_or_else(|p| p.into_inner());
     let Scratch { send, recv, .. } = &mut *scratch;
     let zeros = vec![0.0; width];
-    let t0 = Instant::now();
+    let mut clock = Phases::start();
     let (mut sent, mut received) = (0, 0);
     for k in 1..size {
         let (to, from) = ((me + k) % size, (me + size - k) % size);
@@ -897,7 +928,9 @@ fn cross_values<T>(
         send.push(0.0);
         let list = &recv_at[from];
         recv.resize(list.len().div_ceil(64) + list.len() * width + 1, 0.0);
+        clock.lap(0);
         comm.send_receive(to, send, from, recv);
+        clock.lap(1);
         let mut at = 0;
         for run in list.chunks(64) {
             let mask = recv[at].to_bits();
@@ -913,9 +946,9 @@ fn cross_values<T>(
         }
         sent += send.len() * 8;
         received += list.len();
+        clock.lap(2);
     }
-    let t1 = Instant::now();
-    count(sent, (t0, t0, t1, t1));
+    count_parts(sent, clock.parts);
     received
 }
 
@@ -955,7 +988,7 @@ pub(crate) fn share_halo(
         recv: back,
         ..
     } = &mut *scratch;
-    let t0 = Instant::now();
+    let mut clock = Phases::start();
     let (mut sent, mut largest) = (0, top);
     for k in 1..size {
         let (to, from) = ((me + k) % size, (me + size - k) % size);
@@ -968,7 +1001,9 @@ pub(crate) fn share_halo(
         }
         out.extend(top);
         back.resize(own.halo_in[from].len() * 9 + 2, 0.0);
+        clock.lap(0);
         comm.send_receive(to, out, from, back);
+        clock.lap(1);
         let (spheres, theirs) = back.split_at(back.len() - 2);
         for (&s, v) in own.halo_in[from].iter().zip(spheres.chunks_exact(9)) {
             let s = s as usize;
@@ -981,10 +1016,10 @@ pub(crate) fn share_halo(
         }
         sent += out.len() * 8;
         HALO.fetch_add(own.halo_in[from].len() as u64, Ordering::Relaxed);
+        clock.lap(2);
     }
     own.partial = true;
-    let t1 = Instant::now();
-    count(sent, (t0, t0, t1, t1));
+    count_parts(sent, clock.parts);
     largest
 }
 

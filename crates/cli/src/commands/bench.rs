@@ -173,10 +173,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let peaks = sscc::memory::peak_by_rank(resident);
     let (ranks, after) = (dem::dist::sample_ranks(), dem::dist::traffic());
     let per_step = |x: u64| x as f64 / args.steps as f64;
+    // Every rank's time outside the exchanges: the slowest waits least, so their spread
+    // is the imbalance of the split (by pairs and spheres, not by time).
+    let waited = after.seconds - traffic.seconds;
+    let busy = dem::dist::each_rank(((wall - waited).max(0.0) * 1e9) as u64);
+    let busy: Vec<f64> = busy.iter().map(|&ns| ns as f64 * 1e-9).collect();
     let exchange = json!({
         "bytes_per_step": per_step(after.bytes_sent - traffic.bytes_sent),
         "messages_per_step": per_step(after.exchanges - traffic.exchanges),
-        "seconds": after.seconds - traffic.seconds,
+        "seconds": waited,
+        "busy_seconds_ranks": busy,
         "encode_seconds": after.encode_seconds - traffic.encode_seconds,
         "gather_seconds": after.gather_seconds - traffic.gather_seconds,
         "decode_seconds": after.decode_seconds - traffic.decode_seconds,
@@ -233,6 +239,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     .collect();
                 println!("  peak memory by rank: {} MB", mb.join(", "));
             }
+            let mean = busy.iter().sum::<f64>() / busy.len() as f64;
+            let slowest = busy.iter().copied().fold(0.0, f64::max);
+            let s: Vec<String> = busy.iter().map(|t| format!("{t:.3}")).collect();
+            println!(
+                "  time outside the exchanges by rank: {} s (slowest {:.0} % above the mean)",
+                s.join(", "),
+                100.0 * (slowest / mean.max(1e-12) - 1.0)
+            );
         }
         for s in Stage::ALL {
             let t = timers.get(s).as_secs_f64();
