@@ -9,15 +9,15 @@
 //! standing servo increment; the pair list with its history (tangential springs,
 //! bridge flags) and its reduction chunks; the neighbour bookkeeping (skin, range,
 //! reference positions and size of the last build, largest displacement since, rebuild
-//! counter, which fixes the next Morton re-sort, whether the list is trimmed); and the capillary settings with the fusion numbers and force
-//! factors.
+//! counter, which fixes the next Morton re-sort, whether the list is trimmed); and the
+//! capillary settings with the fusion numbers and force factors.
 //!
 //! Left out, as each is recomputed before it is read: the pair buffers (geometry and
 //! loads) and the pair and stress sums (by the next step or `update_interactions`), the
 //! neighbour adjacency (a function of the pair list), the per-pair capillary table
 //! caches (refilled with the same values), the contact law (a function of the
-//! material), the timers and the fusion recount's list of bridges (scratch). The bridge table is not
-//! stored either: the caller gives it back to [`Simulation::restore`].
+//! material), the timers and the fusion recount's list of bridges (scratch). The bridge
+//! table is not stored either: the caller gives it back to [`Simulation::restore`].
 
 use std::sync::Arc;
 

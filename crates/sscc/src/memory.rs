@@ -19,3 +19,22 @@ pub fn peak_by_rank(mine: Option<(u64, u64)>) -> Option<Vec<u64>> {
     let every = dem::dist::each_rank(mine.map_or(0, |r| r.1));
     mine.map(|_| every)
 }
+
+/// Byte counts as megabytes with `decimals` decimals, comma-separated (e.g. every
+/// rank's peak, `45.1, 46.0`).
+pub fn megabytes(bytes: &[u64], decimals: usize) -> String {
+    let mb: Vec<String> = (bytes.iter())
+        .map(|&b| format!("{:.decimals$}", b as f64 / 1e6))
+        .collect();
+    mb.join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn megabytes_are_decimal_and_in_order() {
+        assert_eq!(super::megabytes(&[45_149_999, 46_000_000], 1), "45.1, 46.0");
+        assert_eq!(super::megabytes(&[41_996_288], 0), "42");
+        assert_eq!(super::megabytes(&[], 0), "");
+    }
+}

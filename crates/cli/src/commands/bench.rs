@@ -233,11 +233,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 "  {ranks} ranks: {exchange} (per step: this rank's bytes and exchanges, the halo spheres and loads it received; seconds in the exchanges)"
             );
             if let Some(peaks) = &peaks {
-                let mb: Vec<String> = peaks
-                    .iter()
-                    .map(|&b| format!("{:.1}", b as f64 / 1e6))
-                    .collect();
-                println!("  peak memory by rank: {} MB", mb.join(", "));
+                let mb = sscc::memory::megabytes(peaks, 1);
+                println!("  peak memory by rank: {mb} MB");
             }
             let mean = busy.iter().sum::<f64>() / busy.len() as f64;
             let slowest = busy.iter().copied().fold(0.0, f64::max);

@@ -131,11 +131,10 @@ pub fn report(command: &str, outcome: &RunOutcome, cfg: &Config) {
         let t = dem::dist::traffic();
         let reading = sscc::memory::resident_bytes();
         let peaks = sscc::memory::peak_by_rank(reading).map_or(String::new(), |p| {
-            let mb: Vec<String> = p
-                .iter()
-                .map(|&b| format!("{:.0}", b as f64 / 1e6))
-                .collect();
-            format!("; peak memory by rank {} MB", mb.join(", "))
+            format!(
+                "; peak memory by rank {} MB",
+                sscc::memory::megabytes(&p, 0)
+            )
         });
         console::result(&format!(
             "{ranks} ranks: rank 0 sent {:.1} MB in {} exchanges, {:.1} s in them ({:.0} % of the run){peaks}",
